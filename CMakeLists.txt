@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.18)
+project(silodem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(SILODEM_RENDER "Build the VTK render library and figures" ON)
+option(SILODEM_TESTS "Build the GoogleTest tests" ON)
+option(SILODEM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(SILODEM_ARCH_FLAGS "-march=x86-64-v2" CACHE STRING "Target ISA flags for the engine")
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+
+# Version string for provenance: the git commit if there is one.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE SILODEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SILODEM_GIT)
+  set(SILODEM_GIT "unknown")
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(studies)
+if(SILODEM_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(app)
+if(SILODEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

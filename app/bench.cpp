@@ -1,0 +1,141 @@
+#include "bench.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "silodem/engine/simulation.h"
+#include "silodem/studies/scenes.h"
+
+namespace silodem::app {
+
+namespace {
+
+struct Packing {
+  double radius;
+  EngineState state;
+  SceneConfig config;
+};
+
+SceneConfig benchConfig(double radius, const std::string& variant) {
+  SceneConfig c;
+  c.cylinderRadius = radius;
+  if (variant == "frictionless") { c.contact.mu = 0; c.contact.mu_wall = 0; }
+  return c;
+}
+
+// A dense packing: a rough base, a loose lattice column, let fall and settle until slow.
+Packing buildPacking(int n, double radius, const std::string& variant) {
+  SceneConfig c = benchConfig(radius, variant);
+  c.threads = 2;
+  Simulation sim(c);
+  std::mt19937_64 rng(2024);
+  studies::BaseSpec b;
+  b.radius = radius;
+  studies::addRoughBase(sim, b, rng);
+  studies::addLatticeColumn(sim, radius, 2.8, n, 1.05, rng);
+  studies::settle(sim, 1e-4, 30.0, 2000);
+  sim.setThreads(1);
+  return {radius, sim.saveState(), c};
+}
+
+struct Timing {
+  int threads;
+  double seconds;
+  double rate;
+  int64_t rebuilds;
+  double neighborsPerParticle;
+  double contactsPerParticle;
+};
+
+Timing timeSteps(const Packing& pk, int threads, int steps) {
+  SceneConfig c = pk.config;
+  c.threads = threads;
+  Simulation sim(c);
+  sim.loadState(pk.state);
+  sim.step(200);  // warm caches and the thread pool
+  const int64_t r0 = sim.rebuildCount();
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.step(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double n = static_cast<double>(sim.particles().size());
+  int64_t contacts = 0;
+  for (const ContactRecord& r : sim.contacts()) contacts += r.kind == ContactKind::Pair;
+  return {threads, s, n * steps / s, sim.rebuildCount() - r0,
+          static_cast<double>(sim.neighborEntries()) / n, static_cast<double>(contacts) / n};
+}
+
+void writeLammpsData(const Packing& pk, const std::string& path) {
+  const ParticleArrays& p = pk.state.particles;
+  double zmax = 0;
+  for (const Vec3& r : p.pos) zmax = std::max(zmax, r.z);
+  std::ofstream f(path);
+  f << "silodem bench packing: type 1 mobile, type 2 immobile base\n\n";
+  f << p.size() << " atoms\n2 atom types\n\n";
+  const double R = pk.radius + 1;
+  f << -R << " " << R << " xlo xhi\n" << -R << " " << R << " ylo yhi\n"
+    << -1.0 << " " << zmax + 20 << " zlo zhi\n\nAtoms # sphere\n\n";
+  f.precision(17);
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double d = 2 * p.radius[i];
+    const double density = p.mass[i] / (M_PI / 6 * d * d * d);
+    f << i + 1 << " " << (p.immobile[i] ? 2 : 1) << " " << d << " " << density << " " << p.pos[i].x
+      << " " << p.pos[i].y << " " << p.pos[i].z << "\n";
+  }
+  f << "\nVelocities\n\n";
+  for (size_t i = 0; i < p.size(); ++i)
+    f << i + 1 << " " << p.vel[i].x << " " << p.vel[i].y << " " << p.vel[i].z << " " << p.omega[i].x
+      << " " << p.omega[i].y << " " << p.omega[i].z << "\n";
+}
+
+}  // namespace
+
+int runBench(const BenchOptions& o) {
+  nlohmann::json out;
+  out["variant"] = o.variant;
+  out["steps"] = o.steps;
+  out["dt"] = 1e-4;
+  out["skin"] = SceneConfig{}.skin;
+  out["particle_steps_counts"] = "all particles (mobile and base) per step, as LAMMPS counts atoms";
+  double headline = 0;
+  struct Case { const char* name; int n; double radius; };
+  std::vector<Case> cases{{"small", o.smallN, 5.0}};
+  if (o.largeN > 0) cases.push_back({"large", o.largeN, 10.0});
+  for (const Case& cs : cases) {
+    std::fprintf(stderr, "bench: settling the %s packing (%d grains, R = %g d)...\n", cs.name, cs.n, cs.radius);
+    const Packing pk = buildPacking(cs.n, cs.radius, o.variant);
+    if (!o.lammpsData.empty() && std::string(cs.name) == "small") writeLammpsData(pk, o.lammpsData);
+    nlohmann::json jc;
+    jc["mobile"] = cs.n;
+    jc["particles"] = pk.state.particles.size();
+    jc["radius"] = cs.radius;
+    for (int t : o.threads) {
+      const Timing tm = timeSteps(pk, t, o.steps);
+      if (!o.json)
+        std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
+                    "(%.2f s, %lld rebuilds, %.1f neighbours and %.2f contacts per particle)\n",
+                    cs.name, pk.state.particles.size(), cs.radius, t, o.steps, SceneConfig{}.skin, tm.rate,
+                    tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
+                    tm.contactsPerParticle);
+      jc["threads"][std::to_string(t)] = {{"particle_steps_per_second", tm.rate}, {"seconds", tm.seconds},
+                                          {"rebuilds", tm.rebuilds},
+                                          {"neighbors_per_particle", tm.neighborsPerParticle},
+                                          {"contacts_per_particle", tm.contactsPerParticle}};
+      if (std::string(cs.name) == "small" && t == 1) headline = tm.rate;
+    }
+    if (jc["threads"].contains("1") && jc["threads"].contains("2"))
+      jc["speedup_2_threads"] = jc["threads"]["2"]["particle_steps_per_second"].get<double>() /
+                                jc["threads"]["1"]["particle_steps_per_second"].get<double>();
+    out["packings"][cs.name] = jc;
+  }
+  out["particle_steps_per_second"] = headline;
+  if (o.json) std::cout << out.dump(2) << "\n";
+  else std::printf("particle-steps/s: %.6g\n", headline);
+  return 0;
+}
+
+}  // namespace silodem::app

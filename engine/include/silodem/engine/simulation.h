@@ -1,0 +1,119 @@
+#pragma once
+// The DEM engine's public face: build a scene, step it, read observables and contacts,
+// save and restore its complete state. Nothing here parses text or knows about studies.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "silodem/engine/contact_params.h"
+#include "silodem/engine/particles.h"
+#include "silodem/engine/vec3.h"
+#include "silodem/engine/wall_program.h"
+
+namespace silodem {
+
+struct SceneConfig {
+  double cylinderRadius = 10;  // R, d; <= 0 means no side wall
+  bool hasFloor = true;        // flat floor at floorZ under the base
+  double floorZ = 0;
+  double dt = 1e-4;            // tau
+  Vec3 gravity{0, 0, -1};      // g along -z
+  ContactParams contact;
+  double skin = 0.3;           // Verlet skin, d
+  int threads = 1;             // OpenMP threads used by step()
+  bool forceRebuildEveryStep = false;  // testing aid: rebuild the list every step
+};
+
+// A contact as seen from outside the engine, for stress, zeta and wall measurements.
+enum class ContactKind : int8_t { Pair = 0, SideWall = 1, Floor = 2 };
+struct ContactRecord {
+  ContactKind kind;
+  int32_t i;      // particle index
+  int32_t j;      // partner particle index, or -1 for a wall
+  Vec3 branch;    // r_i - r_j for pairs; for walls: from the contact point to the centre of i
+  Vec3 force;     // total contact force on i
+  double fn;      // |F_n|
+  double ft;      // |F_t|
+  double overlap; // delta
+};
+
+struct Observables {
+  double time = 0;
+  double kineticTranslational = 0;  // sum 1/2 m v^2 over mobile particles, mgd
+  double kineticRotational = 0;     // sum 1/2 I w^2, mgd
+  double maxOverlap = 0;            // largest delta of any contact, d
+  double baseLoad = 0;              // vertical force on floor and base particles, mg (downward positive)
+  double sideWallLoad = 0;          // vertical force of the particles on the side wall, mg (downward positive)
+  double wallDisplacement = 0;      // side wall z shift since the program start, d
+  double wallVelocity = 0;
+  int64_t mobileCount = 0;
+  double mobileMass = 0;
+};
+
+// Complete restartable state: enough to continue bit-identically on the same thread count.
+struct EngineState {
+  ParticleArrays particles;
+  double time = 0;
+  double programStart = 0;
+  WallProgram program;
+  int64_t stepCount = 0;
+  // neighbour bookkeeping: positions at the last list build, and the tangential springs
+  std::vector<Vec3> buildPos;
+  struct PairSpring { int32_t i, j; Vec3 s; };
+  std::vector<PairSpring> pairSprings;
+  std::vector<Vec3> sideWallSprings, floorSprings;  // per particle (empty if frictionless)
+  int64_t rebuildCount = 0;
+};
+
+struct NumericalError {
+  std::string quantity;  // "NaN position", "overlap", ...
+  int64_t step = 0;
+  int64_t particleId = -1;
+  double value = 0;
+  double limit = 0;
+  std::string message() const;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const SceneConfig& config);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  // Adds a sphere of the given radius and mass; immobile spheres form the rough base.
+  size_t addParticle(Vec3 pos, double radius, double mass, bool immobile = false,
+                     Vec3 vel = {}, Vec3 omega = {});
+  void removeParticlesAbove(double z);  // drops particles (pour overshoot); resets the list
+
+  // Starts the side wall program at the current time.
+  void setWallProgram(const WallProgram& program);
+
+  // Advances n steps. Returns false and fills `error` (if given) as soon as a state goes
+  // numerically wrong: NaN/inf, or an overlap above maxOverlapAllowed (d).
+  bool step(int64_t n, NumericalError* error = nullptr);
+
+  const ParticleArrays& particles() const;
+  const SceneConfig& config() const;
+  double time() const;
+  int64_t stepCount() const;
+  int64_t rebuildCount() const;
+  int64_t neighborEntries() const;
+  Observables observe() const;
+  std::vector<ContactRecord> contacts() const;
+  double elasticEnergy() const;        // sum of spring energies in contacts, mgd
+  double potentialEnergy() const;      // gravitational, relative to z = 0, mgd
+
+  void setMaxOverlapAllowed(double d) ;
+  void setThreads(int threads);
+
+  EngineState saveState() const;
+  void loadState(const EngineState& state);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace silodem

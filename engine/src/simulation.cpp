@@ -1,0 +1,496 @@
+#include "silodem/engine/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <omp.h>
+
+#include "contact_law.h"
+#include "neighbor_list.h"
+
+namespace silodem {
+
+std::string NumericalError::message() const {
+  std::ostringstream s;
+  s << "numerical failure at step " << step << ": " << quantity;
+  if (particleId >= 0) s << " of particle " << particleId;
+  s << " = " << value;
+  if (limit > 0) s << " (limit " << limit << ")";
+  return s.str();
+}
+
+struct Simulation::Impl {
+  SceneConfig cfg;
+  ParticleArrays p;
+  NeighborList list;
+  std::vector<Vec3> reacF, reacT;            // per-entry reaction for the partner
+  std::vector<Vec3> wallShear, floorShear;   // per-particle wall springs
+  std::vector<double> wallFz, floorFz;       // per-particle wall force z, for observables
+  WallProgram program;
+  double programStart = 0;
+  double time = 0;
+  int64_t steps = 0;
+  bool listDirty = true;
+  double maxOverlapAllowed = 0.1;
+  LawConstants lc{};
+  bool pairFriction = false, wallFriction = false;
+
+  using StepFn = void (*)(Impl&);
+  StepFn stepFn = nullptr;
+
+  void configure();
+  void ensureSizes();
+  void rebuild(const std::vector<Vec3>& from);
+  template <NormalLaw L, bool PF, bool WF> static void stepOnce(Impl& s);
+  template <NormalLaw L, bool PF, bool WF, bool Update>
+  void wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3& T, ContactRecord* rec, int* nrec);
+  double wallVelocity() const { return program.velocity(time - programStart); }
+  bool check(NumericalError* err) const;
+  double maxOverlap() const;
+};
+
+void Simulation::Impl::configure() {
+  const ContactParams& c = cfg.contact;
+  lc = {c.kn, c.kt, c.gamma_n, c.gamma_t, cfg.dt, 1.0 / c.d_ref};
+  pairFriction = c.pairFriction();
+  wallFriction = c.wallFriction() && (cfg.cylinderRadius > 0 || cfg.hasFloor);
+  list.keepShear = pairFriction;
+  // The law and which frictional parts exist are fixed here, once: the step runs a
+  // specialised loop without branches on them.
+  static constexpr StepFn table[2][2][2] = {
+      {{&stepOnce<NormalLaw::Hooke, false, false>, &stepOnce<NormalLaw::Hooke, false, true>},
+       {&stepOnce<NormalLaw::Hooke, true, false>, &stepOnce<NormalLaw::Hooke, true, true>}},
+      {{&stepOnce<NormalLaw::Hertz, false, false>, &stepOnce<NormalLaw::Hertz, false, true>},
+       {&stepOnce<NormalLaw::Hertz, true, false>, &stepOnce<NormalLaw::Hertz, true, true>}}};
+  stepFn = table[c.law == NormalLaw::Hertz][pairFriction][wallFriction];
+}
+
+void Simulation::Impl::ensureSizes() {
+  const size_t n = p.size();
+  if (wallFriction) {
+    wallShear.resize(n);
+    floorShear.resize(n);
+  }
+  wallFz.resize(n);
+  floorFz.resize(n);
+}
+
+void Simulation::Impl::rebuild(const std::vector<Vec3>& from) {
+  list.build(from, p, cfg.skin, cfg.threads);
+  reacF.resize(list.entries());
+  reacT.resize(list.entries());
+  listDirty = false;
+}
+
+template <NormalLaw L, bool PF, bool WF, bool Update>
+inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3& T, ContactRecord* rec,
+                                             int* nrec) {
+  const Vec3 r = p.pos[i];
+  const double a = p.radius[i];
+  const double m = p.mass[i];
+  wallFz[i] = 0;
+  floorFz[i] = 0;
+  const double R = cfg.cylinderRadius;
+  if (R > 0) {
+    const double rho2 = r.x * r.x + r.y * r.y;
+    const double lim = R - a;
+    if (lim <= 0 || rho2 > lim * lim) {
+      const double rho = std::sqrt(rho2);
+      // A particle on the axis can only touch a wall narrower than itself; any normal will do.
+      const Vec3 n = rho > 0 ? Vec3{-r.x / rho, -r.y / rho, 0} : Vec3{1, 0, 0};
+      const Vec3 vrel = v - Vec3{0, 0, wallVelocity()} - a * cross(w, n);
+      Vec3 scratch{};
+      Vec3& s = WF ? wallShear[i] : scratch;
+      const ContactResult c =
+          contactForce<L, WF, Update>(rho + a - R, n, vrel, m, cfg.contact.mu_wall, lc, s);
+      F += c.force;
+      if constexpr (WF) T -= a * c.nxFt;
+      wallFz[i] = c.force.z;
+      if (rec) rec[(*nrec)++] = {ContactKind::SideWall, i, -1, a * n, c.force, c.fn, c.ft, rho + a - R};
+    } else if constexpr (WF && Update) {
+      wallShear[i] = {};
+    }
+  }
+  if (cfg.hasFloor) {
+    const double h = r.z - cfg.floorZ;
+    if (h < a) {
+      const Vec3 n{0, 0, 1};
+      const Vec3 vrel = v - a * cross(w, n);
+      Vec3 scratch{};
+      Vec3& s = WF ? floorShear[i] : scratch;
+      const ContactResult c = contactForce<L, WF, Update>(a - h, n, vrel, m, cfg.contact.mu_wall, lc, s);
+      F += c.force;
+      if constexpr (WF) T -= a * c.nxFt;
+      floorFz[i] = c.force.z;
+      if (rec) rec[(*nrec)++] = {ContactKind::Floor, i, -1, h * n, c.force, c.fn, c.ft, a - h};
+    } else if constexpr (WF && Update) {
+      floorShear[i] = {};
+    }
+  }
+}
+
+// One velocity-Verlet step (the integration LAMMPS's fix nve/sphere does):
+//   1. half kick + drift, tracking the largest displacement since the last list build;
+//   2. rebuild the neighbour list if that exceeds half the skin;
+//   3. pair forces, each particle writing its own sum and a reaction per list entry;
+//   4. gather the reactions, add walls, second half kick.
+// No atomics anywhere, and the summation order is fixed by the list, so the result is
+// bit-identical for any thread count.
+template <NormalLaw L, bool PF, bool WF>
+void Simulation::Impl::stepOnce(Impl& s) {
+  constexpr bool Rot = PF || WF;  // without friction no torque can arise
+  ParticleArrays& p = s.p;
+  const int n = static_cast<int>(p.size());
+  const double dt = s.cfg.dt, half = 0.5 * dt;
+  double maxDisp2 = 0;
+#pragma omp parallel for schedule(static) num_threads(s.cfg.threads) reduction(max : maxDisp2)
+  for (int i = 0; i < n; ++i) {
+    if (p.immobile[i]) continue;
+    p.vel[i] += (half * p.invMass[i]) * p.force[i];
+    p.pos[i] += dt * p.vel[i];
+    if constexpr (Rot) p.omega[i] += (half * p.invInertia[i]) * p.torque[i];
+    maxDisp2 = std::max(maxDisp2, norm2(p.pos[i] - s.list.buildPos[i]));
+  }
+  s.time += dt;
+  ++s.steps;
+  const double halfSkin = 0.5 * s.cfg.skin;
+  if (s.listDirty || s.cfg.forceRebuildEveryStep || maxDisp2 > halfSkin * halfSkin) s.rebuild(p.pos);
+
+  const Vec3 g = s.cfg.gravity;
+  const double mu = s.cfg.contact.mu;
+  const int32_t* off = s.list.offsets.data();
+  const int32_t* partner = s.list.partner.data();
+  Vec3* shear = PF ? s.list.shear.data() : nullptr;
+  Vec3* reacF = s.reacF.data();
+  Vec3* reacT = s.reacT.data();
+  const LawConstants lc = s.lc;
+  // Dashpots see the half-step velocities, as in LAMMPS (tests measure what that costs).
+  const Vec3* vp = p.vel.data();
+  const Vec3* wp = p.omega.data();
+#pragma omp parallel num_threads(s.cfg.threads)
+  {
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      const Vec3 ri = p.pos[i], vi = vp[i], wi = wp[i];
+      const double ai = p.radius[i], imi = p.invMass[i];
+      Vec3 F = p.immobile[i] ? Vec3{} : p.mass[i] * g;
+      Vec3 T{};
+      for (int e = off[i]; e < off[i + 1]; ++e) {
+        const int j = partner[e];
+        const Vec3 d = ri - p.pos[j];
+        const double r2 = norm2(d);
+        const double rs = ai + p.radius[j];
+        if (r2 >= rs * rs) {
+          if constexpr (PF) shear[e] = {};
+          reacF[e] = {};
+          if constexpr (PF) reacT[e] = {};
+          continue;
+        }
+        const double r = std::sqrt(r2);
+        const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
+        Vec3 vrel = vi - vp[j];
+        // The rotational part of the surface velocity is tangential: only friction sees it.
+        if constexpr (PF) vrel -= cross(ai * wi + p.radius[j] * wp[j], nrm);
+        const double meff = 1.0 / (imi + p.invMass[j]);
+        Vec3 dummy{};
+        const ContactResult c =
+            contactForce<L, PF, true>(rs - r, nrm, vrel, meff, mu, lc, PF ? shear[e] : dummy);
+        F += c.force;
+        reacF[e] = c.force;
+        if constexpr (PF) {
+          T -= ai * c.nxFt;
+          reacT[e] = c.nxFt;
+        }
+      }
+      p.force[i] = F;
+      if constexpr (Rot) p.torque[i] = T;
+    }
+    const int32_t* roff = s.list.revOffsets.data();
+    const int32_t* rent = s.list.revEntries.data();
+#pragma omp for schedule(static)
+    for (int k = 0; k < n; ++k) {
+      Vec3 F = p.force[k], T{};
+      if constexpr (Rot) T = p.torque[k];
+      const double ak = p.radius[k];
+      for (int q = roff[k]; q < roff[k + 1]; ++q) {
+        const int e = rent[q];
+        F -= reacF[e];
+        if constexpr (PF) T -= ak * reacT[e];
+      }
+      if (!p.immobile[k]) {
+        s.wallContacts<L, PF, WF, true>(k, vp[k], wp[k], F, T, nullptr, nullptr);
+        p.vel[k] += (half * p.invMass[k]) * F;
+        if constexpr (Rot) p.omega[k] += (half * p.invInertia[k]) * T;
+      }
+      p.force[k] = F;
+      if constexpr (Rot) p.torque[k] = T;
+    }
+  }
+}
+
+double Simulation::Impl::maxOverlap() const {
+  double m = 0;
+  const int n = static_cast<int>(p.size());
+  for (int i = 0; i < n; ++i) {
+    for (int e = list.offsets[i]; e < list.offsets[i + 1]; ++e) {
+      const int j = list.partner[e];
+      m = std::max(m, p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]));
+    }
+    if (p.immobile[i]) continue;
+    if (cfg.cylinderRadius > 0)
+      m = std::max(m, std::hypot(p.pos[i].x, p.pos[i].y) + p.radius[i] - cfg.cylinderRadius);
+    if (cfg.hasFloor) m = std::max(m, p.radius[i] - (p.pos[i].z - cfg.floorZ));
+  }
+  return m;
+}
+
+bool Simulation::Impl::check(NumericalError* err) const {
+  const int n = static_cast<int>(p.size());
+  for (int i = 0; i < n; ++i) {
+    const Vec3 r = p.pos[i], v = p.vel[i], w = p.omega[i];
+    const double sum = r.x + r.y + r.z + v.x + v.y + v.z + w.x + w.y + w.z;
+    if (!std::isfinite(sum)) {
+      if (err) *err = {std::isfinite(r.x + r.y + r.z) ? "non-finite velocity" : "non-finite position",
+                       steps, p.id[i], sum, 0};
+      return false;
+    }
+  }
+  // Locate the worst overlap only when the bound is broken: the scan above is the cheap part.
+  const double m = maxOverlap();
+  if (m > maxOverlapAllowed) {
+    int64_t who = -1;
+    for (int i = 0; i < n && who < 0; ++i)
+      for (int e = list.offsets[i]; e < list.offsets[i + 1]; ++e) {
+        const int j = list.partner[e];
+        if (p.radius[i] + p.radius[j] - norm(p.pos[i] - p.pos[j]) >= m) { who = p.id[i]; break; }
+      }
+    if (err) *err = {"overlap (d)", steps, who, m, maxOverlapAllowed};
+    return false;
+  }
+  return true;
+}
+
+Simulation::Simulation(const SceneConfig& config) : impl_(std::make_unique<Impl>()) {
+  if (!(config.dt > 0)) throw std::invalid_argument("SceneConfig.dt must be > 0");
+  if (config.skin < 0) throw std::invalid_argument("SceneConfig.skin must be >= 0");
+  if (config.threads < 1) throw std::invalid_argument("SceneConfig.threads must be >= 1");
+  impl_->cfg = config;
+  impl_->configure();
+}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+size_t Simulation::addParticle(Vec3 pos, double radius, double mass, bool immobile, Vec3 vel,
+                               Vec3 omega) {
+  if (!(radius > 0) || !(mass > 0)) throw std::invalid_argument("particle radius and mass must be > 0");
+  ParticleArrays& p = impl_->p;
+  p.pos.push_back(pos);
+  p.vel.push_back(immobile ? Vec3{} : vel);
+  p.omega.push_back(immobile ? Vec3{} : omega);
+  p.force.push_back(immobile ? Vec3{} : mass * impl_->cfg.gravity);
+  p.torque.push_back({});
+  p.radius.push_back(radius);
+  p.mass.push_back(mass);
+  p.invMass.push_back(immobile ? 0.0 : 1.0 / mass);
+  p.invInertia.push_back(immobile ? 0.0 : 1.0 / (0.4 * mass * radius * radius));
+  p.immobile.push_back(immobile ? 1 : 0);
+  p.id.push_back(static_cast<int64_t>(p.id.size()));
+  impl_->ensureSizes();
+  impl_->listDirty = true;
+  return p.size() - 1;
+}
+
+void Simulation::setWallProgram(const WallProgram& program) {
+  impl_->program = program;
+  impl_->programStart = impl_->time;
+}
+
+bool Simulation::step(int64_t n, NumericalError* error) {
+  Impl& s = *impl_;
+  if (s.list.buildPos.size() != s.p.size()) s.listDirty = true;
+  if (s.listDirty) s.rebuild(s.p.pos);
+  constexpr int64_t kCheckEvery = 200;
+  for (int64_t k = 0; k < n; ++k) {
+    s.stepFn(s);
+    if ((s.steps % kCheckEvery == 0 || k == n - 1) && !s.check(error)) return false;
+  }
+  return true;
+}
+
+const ParticleArrays& Simulation::particles() const { return impl_->p; }
+const SceneConfig& Simulation::config() const { return impl_->cfg; }
+double Simulation::time() const { return impl_->time; }
+int64_t Simulation::stepCount() const { return impl_->steps; }
+int64_t Simulation::rebuildCount() const { return impl_->list.builds; }
+int64_t Simulation::neighborEntries() const { return static_cast<int64_t>(impl_->list.entries()); }
+void Simulation::setMaxOverlapAllowed(double d) { impl_->maxOverlapAllowed = d; }
+void Simulation::setThreads(int threads) {
+  if (threads < 1) throw std::invalid_argument("threads must be >= 1");
+  impl_->cfg.threads = threads;
+}
+
+Observables Simulation::observe() const {
+  const Impl& s = *impl_;
+  const ParticleArrays& p = s.p;
+  Observables o;
+  o.time = s.time;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.immobile[i]) {
+      o.baseLoad -= p.force[i].z;
+      continue;
+    }
+    o.kineticTranslational += 0.5 * p.mass[i] * norm2(p.vel[i]);
+    o.kineticRotational += 0.5 / p.invInertia[i] * norm2(p.omega[i]);
+    o.baseLoad += s.floorFz[i];
+    o.sideWallLoad += s.wallFz[i];
+    ++o.mobileCount;
+    o.mobileMass += p.mass[i];
+  }
+  const double gmag = norm(s.cfg.gravity);
+  if (gmag > 0) { o.baseLoad /= gmag; o.sideWallLoad /= gmag; }
+  o.maxOverlap = s.list.buildPos.size() == p.size() ? s.maxOverlap() : 0;
+  o.wallDisplacement = s.program.displacement(s.time - s.programStart);
+  o.wallVelocity = s.wallVelocity();
+  return o;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  Impl& s = const_cast<Impl&>(*impl_);  // evaluation only: Update=false leaves springs alone
+  std::vector<ContactRecord> out;
+  if (s.list.buildPos.size() != s.p.size()) return out;
+  const ParticleArrays& p = s.p;
+  const int n = static_cast<int>(p.size());
+  // Springs are read, not advanced; walls write only wallFz/floorFz, which this restores.
+  std::vector<double> wfz = s.wallFz, ffz = s.floorFz;
+  auto run = [&](auto lawTag, auto pfTag, auto wfTag) {
+    constexpr NormalLaw L = decltype(lawTag)::value;
+    constexpr bool PF = decltype(pfTag)::value, WF = decltype(wfTag)::value;
+    for (int i = 0; i < n; ++i) {
+      for (int e = s.list.offsets[i]; e < s.list.offsets[i + 1]; ++e) {
+        const int j = s.list.partner[e];
+        const Vec3 d = p.pos[i] - p.pos[j];
+        const double r = norm(d), rs = p.radius[i] + p.radius[j];
+        if (r >= rs) continue;
+        const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
+        const Vec3 vrel = p.vel[i] - p.vel[j] - cross(p.radius[i] * p.omega[i] + p.radius[j] * p.omega[j], nrm);
+        Vec3 sh = PF ? s.list.shear[e] : Vec3{};
+        const ContactResult c = contactForce<L, PF, false>(rs - r, nrm, vrel, 1.0 / (p.invMass[i] + p.invMass[j]),
+                                                           s.cfg.contact.mu, s.lc, sh);
+        out.push_back({ContactKind::Pair, i, j, d, c.force, c.fn, c.ft, rs - r});
+      }
+      if (p.immobile[i]) continue;
+      ContactRecord rec[2];
+      int nrec = 0;
+      Vec3 F{}, T{};
+      s.wallContacts<L, PF, WF, false>(i, p.vel[i], p.omega[i], F, T, rec, &nrec);
+      for (int k = 0; k < nrec; ++k) out.push_back(rec[k]);
+    }
+  };
+  using H = std::integral_constant<NormalLaw, NormalLaw::Hooke>;
+  using Z = std::integral_constant<NormalLaw, NormalLaw::Hertz>;
+  using T = std::true_type;
+  using F = std::false_type;
+  const bool hz = s.cfg.contact.law == NormalLaw::Hertz;
+  if (hz) {
+    if (s.pairFriction) { if (s.wallFriction) run(Z{}, T{}, T{}); else run(Z{}, T{}, F{}); }
+    else { if (s.wallFriction) run(Z{}, F{}, T{}); else run(Z{}, F{}, F{}); }
+  } else {
+    if (s.pairFriction) { if (s.wallFriction) run(H{}, T{}, T{}); else run(H{}, T{}, F{}); }
+    else { if (s.wallFriction) run(H{}, F{}, T{}); else run(H{}, F{}, F{}); }
+  }
+  s.wallFz = std::move(wfz);
+  s.floorFz = std::move(ffz);
+  return out;
+}
+
+double Simulation::elasticEnergy() const {
+  const Impl& s = *impl_;
+  const ContactParams& c = s.cfg.contact;
+  auto normalEnergy = [&](double delta) {
+    if (delta <= 0) return 0.0;
+    return c.law == NormalLaw::Hertz ? 0.4 * c.kn * std::pow(delta, 2.5) / std::sqrt(c.d_ref)
+                                     : 0.5 * c.kn * delta * delta;
+  };
+  double e = 0;
+  for (const ContactRecord& r : contacts()) e += normalEnergy(r.overlap);
+  if (s.pairFriction && c.law == NormalLaw::Hooke)
+    for (const Vec3& sh : s.list.shear) e += 0.5 * c.kt * norm2(sh);
+  return e;
+}
+
+double Simulation::potentialEnergy() const {
+  const ParticleArrays& p = impl_->p;
+  double e = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (!p.immobile[i]) e -= p.mass[i] * dot(impl_->cfg.gravity, p.pos[i]);
+  return e;
+}
+
+EngineState Simulation::saveState() const {
+  const Impl& s = *impl_;
+  EngineState st;
+  st.particles = s.p;
+  st.time = s.time;
+  st.programStart = s.programStart;
+  st.program = s.program;
+  st.stepCount = s.steps;
+  st.buildPos = s.list.buildPos;
+  st.rebuildCount = s.list.builds;
+  if (s.pairFriction && s.list.buildPos.size() == s.p.size()) {
+    const int n = static_cast<int>(s.p.size());
+    for (int i = 0; i < n; ++i)
+      for (int e = s.list.offsets[i]; e < s.list.offsets[i + 1]; ++e) {
+        const Vec3 sh = s.list.shear[e];
+        if (sh.x != 0 || sh.y != 0 || sh.z != 0) st.pairSprings.push_back({i, s.list.partner[e], sh});
+      }
+  }
+  st.sideWallSprings = s.wallShear;
+  st.floorSprings = s.floorShear;
+  return st;
+}
+
+void Simulation::loadState(const EngineState& st) {
+  Impl& s = *impl_;
+  const size_t n = st.particles.size();
+  const ParticleArrays& q = st.particles;
+  for (auto sz : {q.vel.size(), q.omega.size(), q.force.size(), q.torque.size(), q.radius.size(),
+                  q.invMass.size(), q.invInertia.size(), q.immobile.size(), q.mass.size(), q.id.size()})
+    if (sz != n) throw std::invalid_argument("engine state: particle arrays differ in length");
+  s.p = st.particles;
+  s.time = st.time;
+  s.programStart = st.programStart;
+  s.program = st.program;
+  s.steps = st.stepCount;
+  s.ensureSizes();
+  if (s.wallFriction) {
+    if (st.sideWallSprings.size() == n) s.wallShear = st.sideWallSprings;
+    if (st.floorSprings.size() == n) s.floorShear = st.floorSprings;
+  }
+  s.list = NeighborList{};
+  s.list.keepShear = s.pairFriction;
+  if (st.buildPos.size() == n) {
+    // Rebuild from the positions of the saved list so the entry order, and with it the
+    // summation order, matches the run that saved this state.
+    std::vector<Vec3> from = st.buildPos;
+    s.rebuild(from);
+    if (s.pairFriction) {
+      for (const EngineState::PairSpring& ps : st.pairSprings) {
+        if (ps.i < 0 || static_cast<size_t>(ps.i) >= n)
+          throw std::invalid_argument("engine state: spring refers to a missing particle");
+        bool found = false;
+        for (int e = s.list.offsets[ps.i]; e < s.list.offsets[ps.i + 1]; ++e)
+          if (s.list.partner[e] == ps.j) { s.list.shear[e] = ps.s; found = true; break; }
+        if (!found) throw std::invalid_argument("engine state: spring of a pair not in the neighbour list");
+      }
+    }
+    s.list.builds = st.rebuildCount;
+  } else {
+    s.listDirty = true;
+  }
+}
+
+}  // namespace silodem

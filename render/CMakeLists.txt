@@ -1,0 +1,45 @@
+# silodem_render: figures and report.html from saved study results (result.json + CSVs),
+# drawn off-screen with VTK on Mesa's OSMesa. Reads files only: no engine/ or studies/ headers.
+# How the off-screen route works and why each piece below is needed: docs/rendering.md.
+
+find_package(VTK 9 REQUIRED COMPONENTS
+  CommonColor CommonCore CommonDataModel CommonExecutionModel
+  ChartsCore
+  IOImage
+  InteractionStyle          # else vtkContextView warns
+  RenderingAnnotation
+  RenderingContext2D
+  RenderingContextOpenGL2   # the vtkContextDevice2D override for charts
+  RenderingCore
+  RenderingFreeType         # text
+  RenderingOpenGL2
+  ViewsContext2D)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 REQUIRED)
+endif()
+
+add_library(silodem_render STATIC
+  src/colour.cpp
+  src/gl_overrides.c
+  src/image_check.cpp
+  src/offscreen_context.cpp
+  src/png_output.cpp
+)
+target_include_directories(silodem_render PUBLIC include PRIVATE src)
+# OSMesa comes first on purpose: VTK's direct gl* calls must bind to OSMesa, not to libGL
+# (which VTK::opengl brings in next). With libGL first every image is black.
+target_link_libraries(silodem_render
+  PUBLIC PkgConfig::OSMESA ${VTK_LIBRARIES}
+  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_compile_options(silodem_render PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
+# Registers VTK's factory overrides (OpenGL2 classes, the 2D context device) from these sources;
+# without it a static library fails at run time ("no override found for vtkContextDevice2D").
+vtk_module_autoinit(TARGETS silodem_render MODULES ${VTK_LIBRARIES})
+
+# The GLEW overrides in gl_overrides.c must be exported by the executable. Executables that link
+# silodem_render get the two symbols exported here; marking them ENABLE_EXPORTS also works.
+target_link_options(silodem_render INTERFACE
+  "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--export-dynamic-symbol=glxewInit>"
+  "$<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:LINKER:--export-dynamic-symbol=glXGetProcAddressARB>")

@@ -1,0 +1,53 @@
+#include "text_style.h"
+
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <filesystem>
+
+namespace silodem::render::detail {
+
+namespace {
+
+const std::string& fontFile(bool bold) {
+  static const std::string regular = [] {
+    const char* p = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+    return std::filesystem::exists(p) ? std::string(p) : std::string();
+  }();
+  static const std::string boldFace = [] {
+    const char* p = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf";
+    return std::filesystem::exists(p) ? std::string(p) : regular;
+  }();
+  return bold ? boldFace : regular;
+}
+
+}  // namespace
+
+FontSizes fontSizesFor(int width, int height) {
+  const double s = std::clamp(std::min(width / 1200.0, height / 900.0), 0.55, 2.5);
+  auto px = [s](double base) { return std::max(9, static_cast<int>(base * s + 0.5)); };
+  return {px(30), px(24), px(20), px(20)};
+}
+
+void setFont(vtkTextProperty* text, int size, bool bold) {
+  if (!text) return;
+  const std::string& file = fontFile(bold);
+  if (!file.empty()) {
+    text->SetFontFamily(VTK_FONT_FILE);
+    text->SetFontFile(file.c_str());
+    text->SetBold(false);  // the file is the bold face already
+  } else {
+    text->SetFontFamilyToArial();
+    text->SetBold(bold);
+  }
+  text->SetFontSize(size);
+  text->SetItalic(false);
+  text->SetShadow(false);
+  text->SetColor(0.1, 0.1, 0.1);
+}
+
+std::string sym(const std::string& unicode, const std::string& ascii) {
+  return fontFile(false).empty() ? ascii : unicode;
+}
+
+}  // namespace silodem::render::detail

@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(silodem_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE silodem_studies GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp test_neighbor.cpp
+             test_threads.cpp test_statics.cpp)

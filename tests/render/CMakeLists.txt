@@ -1,0 +1,13 @@
+# render_tests: every figure type from small synthetic fixtures, checked by its pixels.
+find_package(GTest REQUIRED)
+
+add_executable(render_tests
+  test_offscreen.cpp
+)
+target_link_libraries(render_tests PRIVATE silodem_render GTest::gtest_main)
+# The GLEW overrides of silodem_render must be exported from the executable (docs/rendering.md).
+set_target_properties(render_tests PROPERTIES ENABLE_EXPORTS ON)
+# The tests build VTK scenes themselves (black-image checks), so they need VTK's factories too.
+vtk_module_autoinit(TARGETS render_tests MODULES ${VTK_LIBRARIES})
+include(GoogleTest)
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)

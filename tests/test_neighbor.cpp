@@ -1,0 +1,106 @@
+// The Verlet list against brute force, and contact history across rebuilds.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <utility>
+
+#include "neighbor_list.h"
+#include "silodem/engine/simulation.h"
+#include "silodem/studies/scenes.h"
+
+using namespace silodem;
+
+namespace {
+
+ParticleArrays randomDense(int n, double box, uint64_t seed, double immobileFraction) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, box), ur(0.4, 0.6), uf(0, 1);
+  ParticleArrays p;
+  for (int i = 0; i < n; ++i) {
+    p.pos.push_back({u(rng), u(rng), u(rng)});
+    p.radius.push_back(ur(rng));
+    p.immobile.push_back(uf(rng) < immobileFraction ? 1 : 0);
+  }
+  return p;
+}
+
+}  // namespace
+
+class NeighborComplete : public ::testing::TestWithParam<int> {};
+
+TEST_P(NeighborComplete, EqualsBruteForce) {
+  const int seed = GetParam();
+  const int n = 1500;
+  const ParticleArrays p = randomDense(n, 10.0, seed, seed % 2 ? 0.2 : 0.0);
+  const double skin = 0.1 + 0.1 * (seed % 3);
+  for (int threads : {1, 2}) {
+    NeighborList list;
+    list.build(p.pos, p, skin, threads);
+    std::set<std::pair<int, int>> found, expected;
+    for (int i = 0; i < n; ++i)
+      for (int e = list.offsets[i]; e < list.offsets[i + 1]; ++e)
+        EXPECT_TRUE(found.insert({i, list.partner[e]}).second) << "duplicate pair";
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        if (p.immobile[i] && p.immobile[j]) continue;
+        const double cut = p.radius[i] + p.radius[j] + skin;
+        if (norm2(p.pos[i] - p.pos[j]) < cut * cut) expected.insert({i, j});
+      }
+    EXPECT_EQ(found, expected);
+    EXPECT_GT(expected.size(), static_cast<size_t>(n));  // genuinely dense
+    // reverse index lists every entry exactly once under its partner
+    std::multiset<int> rev(list.revEntries.begin(), list.revEntries.end());
+    EXPECT_EQ(rev.size(), list.entries());
+    for (int k = 0; k < n; ++k)
+      for (int q = list.revOffsets[k]; q < list.revOffsets[k + 1]; ++q)
+        EXPECT_EQ(list.partner[list.revEntries[q]], k);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, NeighborComplete, ::testing::Values(1, 2, 3, 4));
+
+TEST(NeighborList, SpreadOutConfigurationStaysBounded) {
+  ParticleArrays p = randomDense(50, 10.0, 9, 0);
+  p.pos[3] = {1e7, -1e7, 1e8};  // a runaway particle must not make the grid explode
+  NeighborList list;
+  list.build(p.pos, p, 0.3, 1);
+  EXPECT_EQ(list.offsets.size(), 51u);
+}
+
+namespace {
+
+Simulation frictionalColumn(bool rebuildEveryStep, int threads) {
+  SceneConfig c;
+  c.cylinderRadius = 3;
+  c.forceRebuildEveryStep = rebuildEveryStep;
+  c.threads = threads;
+  Simulation sim(c);
+  std::mt19937_64 rng(11);
+  studies::BaseSpec b;
+  b.radius = 3;
+  studies::addRoughBase(sim, b, rng);
+  studies::addLatticeColumn(sim, 3, 3.0, 150, 1.1, rng);
+  return sim;
+}
+
+}  // namespace
+
+TEST(NeighborList, HistorySurvivesRebuilds) {
+  Simulation a = frictionalColumn(false, 1);
+  Simulation b = frictionalColumn(true, 1);
+  ASSERT_TRUE(a.step(50000));
+  ASSERT_TRUE(b.step(50000));
+  EXPECT_GT(a.rebuildCount(), 5);
+  EXPECT_LT(a.rebuildCount(), 50000 / 5);
+  EXPECT_GE(b.rebuildCount(), 50000);
+  // Pairs that enter or leave the list without touching contribute exact zeros, so the two
+  // runs agree to round-off; a dropped spring would show as an O(1) difference.
+  double worst = 0;
+  for (size_t i = 0; i < a.particles().size(); ++i)
+    worst = std::max(worst, norm(a.particles().pos[i] - b.particles().pos[i]));
+  EXPECT_LT(worst, 1e-12);
+  int sticking = 0;
+  for (const ContactRecord& r : a.contacts())
+    if (r.kind == ContactKind::Pair && r.ft > 1e-3 * r.fn) ++sticking;
+  EXPECT_GT(sticking, 50);  // the scene really exercises tangential springs
+}
