@@ -1,10 +1,20 @@
-set(SILODEM_STUDIES_SOURCES src/scenes.cpp)
-foreach(f fits measurements)
+add_library(silodem_studies
+  src/scenes.cpp
+  src/fits.cpp
+  src/measurements.cpp
+  src/atomic_file.cpp
+  src/state_file.cpp
+  src/json_units.cpp
+  src/snapshot.cpp
+  src/pour.cpp
+  src/wall_run.cpp
+  src/study.cpp
+)
+foreach(f config_io presets)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${f}.cpp)
-    list(APPEND SILODEM_STUDIES_SOURCES src/${f}.cpp)
+    target_sources(silodem_studies PRIVATE src/${f}.cpp)
   endif()
 endforeach()
-add_library(silodem_studies ${SILODEM_STUDIES_SOURCES})
 target_include_directories(silodem_studies PUBLIC include PRIVATE src)
 target_link_libraries(silodem_studies PUBLIC silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(silodem_studies PRIVATE -Wall -Wextra)

@@ -10,3 +10,5 @@ endfunction()
 
 silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp test_neighbor.cpp
              test_threads.cpp test_statics.cpp)
+silodem_test(test_fits test_fits.cpp)
+silodem_test(test_measurements test_measurements.cpp)

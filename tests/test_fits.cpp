@@ -29,11 +29,11 @@ struct Profile {
 Profile sample(const std::function<double(double)>& model, double z0, double maxDepth,
                double noise, uint64_t seed) {
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> gauss(0, noise);
+  std::normal_distribution<double> gauss(0, 1);
   Profile p;
   for (double depth = 0.5; depth < maxDepth; depth += 1) {
     p.z.push_back(z0 - depth);
-    p.sigma.push_back(model(depth) + (noise > 0 ? gauss(rng) : 0));
+    p.sigma.push_back(model(depth) + noise * gauss(rng));
   }
   return p;
 }
@@ -231,6 +231,19 @@ TEST(FitFailure, BadSetupOrShapes) {
   EXPECT_FALSE(fitJanssen(p.z, p.sigma, empty).ok);
 }
 
+TEST(FitFailure, EvaluationBudgetExhaustedIsNonConvergence) {
+  const double z0 = 130;
+  Profile p = sample(vanelClement(20, 15), z0, 120, kNoise, 9);
+  ProfileFitSetup s = setupFor(z0);
+  s.maxEvaluations = 1;
+  ProfileFit j = fitJanssen(p.z, p.sigma, s);
+  ProfileFit v = fitVanelClement(p.z, p.sigma, s);
+  EXPECT_FALSE(j.ok);
+  EXPECT_FALSE(v.ok);
+  EXPECT_NE(j.reason.find("converge"), std::string::npos) << j.reason;
+  EXPECT_NE(v.reason.find("converge"), std::string::npos) << v.reason;
+}
+
 TEST(FitFailure, HydrostaticProfileHasNoDecayLength) {
   // rho g (z0 - z) all the way down: l is unbounded and a would pass the deepest point.
   const double z0 = 100;
@@ -239,4 +252,6 @@ TEST(FitFailure, HydrostaticProfileHasNoDecayLength) {
   ProfileFit v = fitVanelClement(p.z, p.sigma, setupFor(z0));
   EXPECT_FALSE(j.ok) << "l = " << j.l;
   EXPECT_FALSE(v.ok) << "a = " << v.a << ", l = " << v.l;
+  EXPECT_NE(j.reason.find("hydrostatic"), std::string::npos) << j.reason;
+  EXPECT_NE(v.reason.find("hydrostatic"), std::string::npos) << v.reason;
 }

@@ -15,7 +15,6 @@ namespace silodem::studies {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // exp(50) d is far beyond any pile: a search that runs there has found a hydrostatic profile.
 constexpr double kMaxLogL = 50;
 // A decay length longer than this many times the deepest point cannot be told from
@@ -23,6 +22,7 @@ constexpr double kMaxLogL = 50;
 constexpr double kHydrostaticFactor = 100;
 // A decay length below this fraction of the depth span means the model collapsed onto zero.
 constexpr double kCollapseFactor = 1e-3;
+const char* const kSingular = "parameters not determined by the data (singular J^T J)";
 
 std::string num(double v) {
   std::ostringstream s;
@@ -215,8 +215,9 @@ Attempt minimizeFrom(const ProfileFunctor& functor, Eigen::VectorXd x, int maxEv
   return at;
 }
 
-// Fills l, a, their errors, kappa and the residual from the best search point, in the
-// physical parameters (a, l): cov = (J^T J)^-1 SSR / (n - p).
+// Fills l, a, kappa and the residual from the best search point, and their errors in the
+// physical parameters (a, l): cov = (J^T J)^-1 SSR / (n - p). Returns false, errors left NaN,
+// when J^T J is singular.
 bool finish(const ProfileFunctor& functor, const Attempt& best, const ProfileFitSetup& setup,
             ProfileFit& out) {
   const int p = functor.inputs();
@@ -238,10 +239,7 @@ bool finish(const ProfileFunctor& functor, const Attempt& best, const ProfileFit
   out.kappa = setup.cylinderRadius / (2 * setup.muWall * lv);
   out.rmsResidual = std::sqrt(best.ssr / n);
   if (functor.vc) out.a = av;
-  if (!(evMin > 1e-14 * evMax) || !(evMax > 0)) {
-    out.reason = "parameters not determined by the data (singular J^T J)";
-    return false;
-  }
+  if (!(evMin > 1e-14 * evMax) || !(evMax > 0)) return false;
   Eigen::MatrixXd cov = jtj.inverse() * s2;
   out.lErr = std::sqrt(cov(p - 1, p - 1));
   out.kappaErr = out.kappa * out.lErr / lv;
@@ -303,8 +301,9 @@ ProfileFit fitJanssen(const std::vector<double>& z, const std::vector<double>& s
     out.reason = "did not converge (" + lastStatus + ")";
     return out;
   }
-  if (!finish(functor, best, setup, out)) return out;
+  bool regular = finish(functor, best, setup, out);
   checkDecayLength(out);
+  if (out.reason.empty() && !regular) out.reason = kSingular;
   out.ok = out.reason.empty();
   return out;
 }
@@ -342,15 +341,16 @@ ProfileFit fitVanelClement(const std::vector<double>& z, const std::vector<doubl
     out.reason = "did not converge from any start (" + lastStatus + ")";
     return out;
   }
-  if (!finish(functor, best, setup, out)) return out;
+  bool regular = finish(functor, best, setup, out);
   checkDecayLength(out);
   if (out.reason.empty() && out.a < 0) {
-    out.reason = "non-physical a = " + num(out.a) + " d < 0: the profile is Janssen-like from "
-                 "the top; use the Janssen fit";
+    out.reason = "non-physical a = " + num(out.a) + " +- " + num(out.aErr) +
+                 " d < 0: the profile is Janssen-like from the top; use the Janssen fit";
   } else if (out.reason.empty() && out.a >= out.depthMax) {
     out.reason = "a = " + num(out.a) + " d reaches the deepest point (" + num(out.depthMax) +
                  " d): the profile is hydrostatic over the depth range";
   }
+  if (out.reason.empty() && !regular) out.reason = kSingular;
   out.ok = out.reason.empty();
   return out;
 }

@@ -83,17 +83,40 @@ const GaussLegendre& gaussLegendre() {
   return rule;
 }
 
+// Area of a circular segment of a disk of radius r cut off by a chord at sagitta t (the
+// segment's height, 0 <= t <= 2r): r^2 (phi - sin phi) / 2 with phi the central angle.
+// The series keeps thin segments accurate, where phi - sin phi would cancel.
+double segmentArea(double r, double t) {
+  t = std::clamp(t, 0.0, 2 * r);
+  double c = std::sqrt(t * (2 * r - t));  // half the chord
+  double phi = 2 * std::atan2(c, r - t);
+  double f;
+  if (phi < 0.3) {
+    double p2 = phi * phi, term = phi * p2 / 6;  // phi^3 / 3!
+    f = 0;
+    for (int k = 0; k < 6; ++k) {
+      f += term;
+      term *= -p2 / ((2 * k + 4) * (2 * k + 5));
+    }
+  } else {
+    f = phi - std::sin(phi);
+  }
+  return 0.5 * r * r * f;
+}
+
 // Area of the intersection of a disk of radius s whose centre is at distance rho from the
-// origin with the disk of radius R about the origin.
+// origin with the disk of radius R about the origin: the two segments on either side of the
+// common chord. The sagittas are written with D = rho - R so that a wide cylinder (R >> s)
+// loses no precision.
 double diskIntersectionArea(double s, double rho, double R) {
   if (s <= 0 || R <= 0) return 0;
   if (rho >= R + s) return 0;
   if (rho <= R - s) return kPi * s * s;
   if (rho <= s - R) return kPi * R * R;
-  double c1 = std::clamp((rho * rho + s * s - R * R) / (2 * rho * s), -1.0, 1.0);
-  double c2 = std::clamp((rho * rho + R * R - s * s) / (2 * rho * R), -1.0, 1.0);
-  double k = (-rho + s + R) * (rho + s - R) * (rho - s + R) * (rho + s + R);
-  return s * s * std::acos(c1) + R * R * std::acos(c2) - 0.5 * std::sqrt(std::max(k, 0.0));
+  const double D = rho - R;
+  const double tBig = (s - D) * (s + D) / (2 * rho);        // R - (chord distance from origin)
+  const double tSmall = (s - D) * (R + rho - s) / (2 * rho);  // s - (chord distance from centre)
+  return segmentArea(R, tBig) + segmentArea(s, tSmall);
 }
 
 }  // namespace

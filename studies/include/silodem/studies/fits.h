@@ -23,6 +23,7 @@ struct ProfileFitSetup {
   int maxEvaluations = 2000;     // per Levenberg-Marquardt start
 };
 
+// When ok is false the numbers may still hold the rejected estimate, for diagnosis only.
 struct ProfileFit {
   bool ok = false;
   std::string reason;            // why ok is false; empty when ok

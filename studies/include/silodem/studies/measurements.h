@@ -81,7 +81,8 @@ struct PackingFraction {
 };
 // phi = (volume of the mobile spheres inside the region) / (region volume), where each sphere
 // counts with the exact part of its volume inside the cylinder slab (spherical caps at the
-// planes; the cut by the curved side is integrated numerically to ~1e-10 relative).
+// planes; the cut by the curved side integrated by Gauss-Legendre quadrature over z, good to
+// about 1e-9 of a sphere's volume).
 // rho = phi * (sum m / sum 4/3 pi a^3) over mobile particles: = phi * m / (pi d^3 / 6).
 PackingFraction packingFraction(const SnapshotView& s, double baseTop, double z0,
                                 const BulkRegionOptions& options = {});

@@ -1,0 +1,33 @@
+#pragma once
+// What a long study phase reports and obeys while it runs: progress for the user, and a stop
+// request (SIGINT/SIGTERM). Plain callbacks; every one may be empty.
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace silodem::studies {
+
+struct Progress {
+  std::string phase;        // "pour", "settle", "move v_s=+0.1", "relax v_s=+0.1"
+  double simTime = 0;       // tau within the phase
+  double wallDistance = 0;  // d
+  double fraction = 0;      // 0..1 of the phase (settling: of its time bound)
+  double rate = 0;          // particle-steps per second over the phase so far
+  double etaSeconds = -1;   // < 0 unknown
+};
+
+struct RunControl {
+  std::function<void(const Progress&)> progress;
+  double progressInterval = 2;  // s of wall time between reports
+};
+
+// A study that cannot reach its goal as configured (e.g. the packing does not settle).
+struct StudyError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// The simulation went numerically wrong; the message says step, particle and quantity.
+struct NumericalFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace silodem::studies

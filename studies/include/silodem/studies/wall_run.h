@@ -1,0 +1,26 @@
+#pragma once
+// One wall movement: from the packing, move the side wall at v_s for t_s or Delta z, taking
+// snapshots on the way, stop, relax to quiescence, take the final snapshot.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "silodem/engine/simulation.h"
+#include "silodem/studies/run_control.h"
+#include "silodem/studies/study_config.h"
+
+namespace silodem::studies {
+
+struct WallRunResult {
+  nlohmann::json run;      // the `runs[]` entry of SCHEMA.md
+  nlohmann::json summary;  // the `summary.runs[]` entry
+  int64_t particleSteps = 0;
+};
+
+// `runDir` is the result folder; snapshot CSVs go to runDir/snapshots/<tag>_<label>.csv.
+WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double speed,
+                      const std::string& runDir, const std::string& tag, const RunControl& control);
+
+std::string speedLabel(double speed);
+
+}  // namespace silodem::studies

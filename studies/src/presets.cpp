@@ -1,0 +1,147 @@
+// The known studies and their presets, as one table: listStudies() and presetConfig() read
+// the same rows, so what `silodem list` prints is what a run gets.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "silodem/studies/config_io.h"
+
+namespace silodem::studies {
+
+namespace {
+
+// A preset sets the shared part (packing, measurement, relaxation) and, per wall direction,
+// the sweep. Fields a preset leaves alone keep the StudyConfig defaults.
+struct PresetRow {
+  const char* name;
+  const char* description;
+  void (*common)(StudyConfig&);
+  void (*upward)(SweepConfig&);
+  void (*downward)(SweepConfig&);
+};
+
+const PresetRow kPresets[] = {
+    {"quick", "N = 3000 in R = 5 d, two upward speeds or one downward; minutes on a laptop",
+     [](StudyConfig& c) {
+       c.packing.n = 3000;
+       c.packing.radius = 5;
+       c.sweep.relax_max_time = 60;
+     },
+     [](SweepConfig& s) {
+       s.speeds = {0.1, 0.03};
+       s.move_distance = 2;
+       s.snapshot_distances = {0.3, 1.0};
+     },
+     [](SweepConfig& s) {
+       s.speeds = {-0.03};
+       s.move_distance = 1;
+       s.snapshot_distances = {0.5};
+     }},
+    {"paper", "the paper's N = 50000 in R = 10 d and its five wall speeds, t_s = 1000 tau",
+     [](StudyConfig& c) {
+       c.packing.n = 50000;
+       c.packing.radius = 10;
+       // pour_rate stays the per-(R = 5 d) rate: the runner scales it with the cross-section.
+       c.packing.settle_max_time = 1000;
+       c.sweep.relax_max_time = 200;
+     },
+     [](SweepConfig& s) {
+       s.speeds = {0.1, 0.01, 1e-3, 1e-4, 1e-5};
+       s.move_time = 1000;
+       s.snapshot_distances = {0.3, 1, 1.6, 7};
+     },
+     [](SweepConfig& s) {
+       s.speeds = {-0.1, -1e-2, -1e-3, -1e-4, -1e-5};
+       s.move_time = 1000;
+       s.snapshot_distances = {0.1, 1, 10};
+     }},
+    {"tiny", "N = 400 in R = 3 d, one short fast move, loose settling; for CI end-to-end tests",
+     [](StudyConfig& c) {
+       c.packing.n = 400;
+       c.packing.radius = 3;
+       c.packing.pour_rate = 40;
+       // Loose thresholds: a tiny pile need not reach the paper's quiescence to exercise the
+       // whole pipeline.
+       c.packing.settle_threshold = 1e-6;
+       c.packing.settle_max_time = 100;
+       c.sweep.relax_threshold = 1e-6;
+       c.sweep.relax_max_time = 20;
+       // The pile is only ~15 d tall: shrink the excluded regions so something is measured.
+       c.measure.dz_min_z = 3;
+       c.measure.dz_top_exclude = 2;
+       c.measure.fit_base_exclude = 2;
+       c.measure.series_interval = 0.5;
+     },
+     [](SweepConfig& s) {
+       s.speeds = {0.1};
+       s.move_distance = 0.5;
+       s.snapshot_distances = {0.25};
+     },
+     [](SweepConfig& s) {
+       s.speeds = {-0.1};
+       s.move_distance = 0.5;
+       s.snapshot_distances = {0.25};
+     }},
+};
+
+enum class Direction { None, Up, Down };
+
+struct StudyRow {
+  const char* name;
+  const char* description;
+  Direction direction;
+};
+
+const StudyRow kStudies[] = {
+    {"pour", "make the initial packing (steady pour, method P1), let it settle, save it",
+     Direction::None},
+    {"upward-sweep",
+     "from one poured packing, move the side wall up at each speed, stop, relax, measure",
+     Direction::Up},
+    {"downward-sweep",
+     "from one poured packing, move the side wall down at each speed, stop, relax, measure",
+     Direction::Down},
+};
+
+template <class Rows>
+std::string namesOf(const Rows& rows) {
+  std::string s;
+  for (const auto& r : rows) s += (s.empty() ? "" : ", ") + std::string(r.name);
+  return "one of " + s;
+}
+
+}  // namespace
+
+std::vector<StudyInfo> listStudies() {
+  std::vector<StudyInfo> out;
+  for (const StudyRow& s : kStudies) {
+    StudyInfo info{s.name, s.description, {}, kDefaultPreset};
+    for (const PresetRow& p : kPresets) info.presets.push_back({p.name, p.description});
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+StudyConfig presetConfig(const std::string& study, const std::string& preset) {
+  const auto* s = std::find_if(std::begin(kStudies), std::end(kStudies),
+                               [&](const StudyRow& r) { return study == r.name; });
+  if (s == std::end(kStudies))
+    throw ConfigError("study", nlohmann::json(study).dump(), namesOf(kStudies),
+                      "unknown study");
+  const auto* p = std::find_if(std::begin(kPresets), std::end(kPresets),
+                               [&](const PresetRow& r) { return preset == r.name; });
+  if (p == std::end(kPresets))
+    throw ConfigError("preset", nlohmann::json(preset).dump(), namesOf(kPresets),
+                      "unknown preset of " + study);
+
+  StudyConfig c;
+  c.study = study;
+  c.preset = preset;
+  p->common(c);
+  // A pour moves no wall: its sweep keeps the (empty) defaults.
+  if (s->direction == Direction::Up) p->upward(c.sweep);
+  if (s->direction == Direction::Down) p->downward(c.sweep);
+  return c;
+}
+
+}  // namespace silodem::studies
