@@ -12,3 +12,4 @@ silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp te
              test_threads.cpp test_statics.cpp)
 silodem_test(test_fits test_fits.cpp)
 silodem_test(test_measurements test_measurements.cpp)
+silodem_test(test_config test_config.cpp)

@@ -25,10 +25,12 @@ std::string valueText(const json& v) {
   return s.size() <= 120 ? s : s.substr(0, 117) + "...";
 }
 
+// A checked number: JSON text as the user would have typed it ("1", not dump()'s "1.0").
 // JSON has no NaN or infinity (dump() would print null), but a config built in code can.
 std::string valueText(double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
+  if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
   return json(v).dump();
 }
 
