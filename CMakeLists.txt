@@ -18,7 +18,7 @@ set(SILODEM_ARCH_FLAGS "-march=x86-64-v2" CACHE STRING "Target ISA flags for the
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 CONFIG QUIET)
+find_package(CLI11 CONFIG REQUIRED)
 
 # Version string for provenance: the git commit if there is one.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

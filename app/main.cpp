@@ -1,25 +1,64 @@
-// silodem: the command-line front end. Parses and validates, then hands typed configs on.
+// silodem: the command-line front end. Parses arguments, then hands typed options on.
 #include <CLI/CLI.hpp>
 
 #include "bench.h"
+#include "commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"silodem: granular packings with moving side walls (DEM)"};
+  using namespace silodem::app;
+  CLI::App app{"silodem: granular packings with moving side walls (DEM).\n"
+               "Without a subcommand: the quick upward and downward wall sweeps into ./silodem-out/"};
   app.require_subcommand(0, 1);
-  silodem::app::BenchOptions bench;
+  bool quiet = false;
+  app.add_flag("--quiet,-q", quiet, "no progress output");
+
+  RunOptions run;
+  CLI::App* runCmd = app.add_subcommand("run", "run a study");
+  runCmd->add_option("study", run.study, "study name (see `silodem list`)")->required();
+  runCmd->add_option("--preset,-p", run.preset, "preset (quick, paper, tiny, ...)");
+  runCmd->add_option("--config,-c", run.configFile, "JSON file overriding the preset");
+  runCmd->add_option("--set,-s", run.sets, "override one key: key.path=value (repeatable)");
+  runCmd->add_option("--threads,-j", run.threads, "OpenMP threads");
+  runCmd->add_option("--out,-o", run.outDir, "output folder (default ./silodem-out/<study>-<time>)");
+  runCmd->add_flag("--no-render", "skip figures and report");
+  runCmd->add_flag("--quiet,-q", run.quiet, "no progress output");
+
+  std::string showStudy, showPreset = "quick";
+  CLI::App* showCmd = app.add_subcommand("show", "print a study's resolved config as JSON");
+  showCmd->add_option("study", showStudy)->required();
+  showCmd->add_option("--preset,-p", showPreset);
+
+  CLI::App* listCmd = app.add_subcommand("list", "list studies and presets");
+
+  std::string renderDir;
+  CLI::App* renderCmd = app.add_subcommand("render", "re-render figures and report of a finished run");
+  renderCmd->add_option("dir", renderDir, "result folder")->required();
+
+  BenchOptions bench;
   CLI::App* b = app.add_subcommand("bench", "particle-steps per second on settled packings");
   b->add_option("--n", bench.smallN, "mobile grains in the R = 5 d packing");
   b->add_option("--large-n", bench.largeN, "mobile grains in the R = 10 d packing (0: skip)");
   b->add_option("--steps", bench.steps, "timed steps per measurement");
   b->add_option("--threads", bench.threads, "thread counts to time");
-  b->add_option("--variant", bench.variant, "scene: paper or frictionless")->check(CLI::IsMember({"paper", "frictionless"}));
+  b->add_option("--variant", bench.variant, "scene: paper or frictionless")
+      ->check(CLI::IsMember({"paper", "frictionless"}));
   b->add_option("--write-lammps", bench.lammpsData, "write the small packing as a LAMMPS data file");
   b->add_flag("--json", bench.json, "print JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (*b) return silodem::app::runBench(bench);
-  return silodem::app::runBench(bench);
+  if (*runCmd) {
+    run.render = runCmd->count("--no-render") == 0;
+    run.quiet = run.quiet || quiet;
+    return runCommand(run);
+  }
+  if (*showCmd) return showCommand(showStudy, showPreset);
+  if (*listCmd) return listCommand();
+  if (*renderCmd) return renderCommand(renderDir, quiet);
+  if (*b) return runBench(bench);
+  return defaultCommand(quiet);
 }

@@ -5,7 +5,9 @@ function(silodem_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE silodem_studies GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # ctest runs tests side by side on 2 cores: threads that spin while waiting would starve each
+  # other, so tests wait passively.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp test_neighbor.cpp
@@ -13,3 +15,6 @@ silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp te
 silodem_test(test_fits test_fits.cpp)
 silodem_test(test_measurements test_measurements.cpp)
 silodem_test(test_config test_config.cpp)
+if(SILODEM_RENDER)
+  add_subdirectory(render)
+endif()
