@@ -6,6 +6,7 @@ find_package(VTK 9 REQUIRED COMPONENTS
   CommonColor CommonCore CommonDataModel CommonExecutionModel
   ChartsCore
   IOImage
+  ImagingCore               # vtkImageShrink3D (supersampling)
   InteractionStyle          # else vtkContextView warns
   RenderingAnnotation
   RenderingContext2D
@@ -21,11 +22,22 @@ if(NOT TARGET nlohmann_json::nlohmann_json)
 endif()
 
 add_library(silodem_render STATIC
+  src/chart_figure.cpp
   src/colour.cpp
   src/gl_overrides.c
+  src/histogram_figure.cpp
   src/image_check.cpp
+  src/image_map_figure.cpp
+  src/line_plot_figure.cpp
   src/offscreen_context.cpp
+  src/particle_figure.cpp
   src/png_output.cpp
+  src/report_html.cpp
+  src/snapshot_csv.cpp
+  src/stress_fits.cpp
+  src/study_renderer.cpp
+  src/study_result.cpp
+  src/text_style.cpp
 )
 target_include_directories(silodem_render PUBLIC include PRIVATE src)
 # OSMesa comes first on purpose: VTK's direct gl* calls must bind to OSMesa, not to libGL

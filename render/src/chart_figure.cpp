@@ -12,14 +12,18 @@
 #include <vtkPlot.h>
 #include <vtkPlotArea.h>
 #include <vtkPlotPoints.h>
+#include <vtkRect.h>
 #include <vtkRenderer.h>
+#include <vtkStringArray.h>
 #include <vtkTable.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 #include "silodem/render/png_output.h"
 
@@ -28,6 +32,7 @@ namespace silodem::render::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 vtkSmartPointer<vtkDoubleArray> column(const std::string& name, const std::vector<double>& v) {
   auto a = vtkSmartPointer<vtkDoubleArray>::New();
@@ -68,43 +73,185 @@ void styleAxis(vtkAxis* axis, const std::string& title, bool log, const FontSize
   axis->SetLogScale(log);
 }
 
-// Fixed range from the frame where it gives one, else from the data; left to VTK's nice
-// automatic range when the frame gives neither end.
-void rangeAxis(vtkAxis* axis, double lo, double hi, double dataLo, double dataHi, bool log) {
-  const bool haveLo = std::isfinite(lo), haveHi = std::isfinite(hi);
-  if (!haveLo && !haveHi) {
-    axis->SetBehavior(vtkAxis::AUTO);
-    return;
-  }
+// Always a fixed range: VTK 9.1 draws no plot at all on a log axis left to AUTO, and its
+// automatic linear range puts the extreme points on the frame. The frame's ends win; missing
+// ends come from the data, padded; VTK then picks nice ticks inside. Returns {lo, hi}.
+std::array<double, 2> axisRange(double lo, double hi, double dataLo, double dataHi, bool log) {
   if (!(dataLo <= dataHi)) {  // no data
     dataLo = log ? 1.0 : 0.0;
     dataHi = log ? 10.0 : 1.0;
   }
   if (log) {
-    if (!haveLo) lo = dataLo / 1.25;
-    if (!haveHi) hi = dataHi * 1.25;
-    if (!(lo > 0.0)) lo = std::min(hi, dataHi) / 10.0;
+    if (!std::isfinite(lo) || !(lo > 0.0)) lo = dataLo / 1.6;
+    if (!std::isfinite(hi)) hi = dataHi * 1.6;
+    if (!(hi > lo)) hi = lo * 10.0;
   } else {
-    const double pad = 0.05 * std::max(dataHi - dataLo, std::abs(dataHi) * 1e-3 + 1e-12);
-    if (!haveLo) lo = dataLo - pad;
-    if (!haveHi) hi = dataHi + pad;
+    const double a = std::isfinite(lo) ? std::min(lo, dataLo) : dataLo;
+    const double b = std::isfinite(hi) ? std::max(hi, dataHi) : dataHi;
+    double span = b - a, pad = 0.05;
+    if (!(span > 0.0)) {  // a flat line or a single point: open the axis around it
+      span = std::max(std::abs(b) * 0.2, 1.0);
+      pad = 0.5;
+    }
+    if (!std::isfinite(lo)) lo = a - pad * span;
+    if (!std::isfinite(hi)) hi = b + pad * span;
+    if (!(hi > lo)) hi = lo + span;
   }
-  if (!(hi > lo)) hi = log ? lo * 10.0 : lo + 1.0;
+  return {lo, hi};
+}
+
+void fixAxis(vtkAxis* axis, const std::array<double, 2>& r, bool log) {
   axis->SetBehavior(vtkAxis::FIXED);
   if (log)
-    axis->SetUnscaledRange(lo, hi);
+    axis->SetUnscaledRange(r[0], r[1]);
   else
-    axis->SetRange(lo, hi);
+    axis->SetRange(r[0], r[1]);
+}
+
+std::string tickLabel(double v, double step) {
+  char buf[48];
+  if (std::abs(v) < 1e-9 * step) v = 0.0;  // no "-0.000"
+  const double mag = std::max(std::abs(v), step);
+  if (mag >= 1e5 || step < 1e-4) {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  } else {
+    const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  }
+  return buf;
+}
+
+// Pattern of on/off lengths, in multiples of the line width; starts "on".
+std::vector<double> dashPattern(LineStyle style) {
+  switch (style) {
+    case LineStyle::Dashed: return {4.0, 2.5};
+    case LineStyle::Dotted: return {1.0, 1.6};
+    case LineStyle::DashDot: return {4.0, 1.8, 1.0, 1.8};
+    default: return {};
+  }
 }
 
 }  // namespace
 
+void dashCurve(const std::vector<double>& x, const std::vector<double>& y, LineStyle style,
+               double lineWidth, const std::array<double, 4>& range, bool logX, bool logY,
+               double pixelsX, double pixelsY, std::vector<double>& outX, std::vector<double>& outY) {
+  outX.clear();
+  outY.clear();
+  const std::vector<double> pattern = dashPattern(style);
+  const std::size_t n = std::min(x.size(), y.size());
+  if (pattern.empty() || n < 2) {
+    outX.assign(x.begin(), x.begin() + n);
+    outY.assign(y.begin(), y.begin() + n);
+    return;
+  }
+  auto tx = [&](double v) { return logX ? std::log10(v) : v; };
+  auto ty = [&](double v) { return logY ? std::log10(v) : v; };
+  auto ux = [&](double v) { return logX ? std::pow(10.0, v) : v; };
+  auto uy = [&](double v) { return logY ? std::pow(10.0, v) : v; };
+  const double sx = pixelsX / std::max(tx(range[1]) - tx(range[0]), 1e-300);
+  const double sy = pixelsY / std::max(ty(range[3]) - ty(range[2]), 1e-300);
+
+  std::size_t phase = 0;                         // index into the pattern
+  double left = pattern[0] * lineWidth;          // pixels left in this phase
+  auto on = [&] { return phase % 2 == 0; };
+  outX.push_back(x[0]);
+  outY.push_back(y[0]);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double ax = tx(x[i]), ay = ty(y[i]), bx = tx(x[i + 1]), by = ty(y[i + 1]);
+    const double len = std::hypot((bx - ax) * sx, (by - ay) * sy);
+    double done = 0.0;  // pixels of this segment consumed
+    while (len - done > left) {
+      done += left;
+      const double t = done / len;
+      const double px = ux(ax + t * (bx - ax)), py = uy(ay + t * (by - ay));
+      if (on()) {  // end of a dash
+        outX.push_back(px);
+        outY.push_back(py);
+        outX.push_back(kNaN);
+        outY.push_back(kNaN);
+      } else {  // start of the next dash
+        outX.push_back(px);
+        outY.push_back(py);
+      }
+      phase = (phase + 1) % pattern.size();
+      left = pattern[phase] * lineWidth;
+    }
+    left -= len - done;
+    if (on()) {
+      outX.push_back(x[i + 1]);
+      outY.push_back(y[i + 1]);
+    }
+  }
+  // Drop dashes of a single point (VTK complains about lines of fewer than two points).
+  std::vector<double> keptX, keptY;
+  for (std::size_t i = 0; i < outX.size(); ++i) {
+    const bool gap = std::isnan(outX[i]);
+    const bool prevGap = i == 0 || std::isnan(outX[i - 1]);
+    const bool nextGap = i + 1 == outX.size() || std::isnan(outX[i + 1]);
+    if (!gap && prevGap && nextGap) continue;
+    if (gap && (keptX.empty() || std::isnan(keptX.back()))) continue;
+    keptX.push_back(outX[i]);
+    keptY.push_back(outY[i]);
+  }
+  outX.swap(keptX);
+  outY.swap(keptY);
+}
+
+void niceTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, bool horizontal) {
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return;
+  // Fewer ticks until their labels fit: VTK 9.1 packs them by a fixed count and they collide.
+  for (int wanted = 10; wanted >= 2; --wanted) {
+    const double raw = (hi - lo) / wanted;
+    const double p = std::pow(10.0, std::floor(std::log10(raw)));
+    double step = 10.0 * p;
+    for (double m : {1.0, 2.0, 2.5, 5.0})
+      if (m * p >= raw * (1 - 1e-9)) {
+        step = m * p;
+        break;
+      }
+    vtkNew<vtkDoubleArray> positions;
+    vtkNew<vtkStringArray> labels;
+    std::size_t longest = 0;
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
+      const std::string label = tickLabel(v, step);
+      positions->InsertNextValue(std::abs(v) < 1e-9 * step ? 0.0 : v);
+      labels->InsertNextValue(label);
+      longest = std::max(longest, label.size());
+    }
+    const double count = double(positions->GetNumberOfTuples());
+    const double need = horizontal ? count * (0.62 * font * longest + 1.2 * font) : count * 2.0 * font;
+    if (need <= pixels || wanted == 2) {
+      axis->SetCustomTickPositions(positions, labels);
+      return;
+    }
+  }
+}
+
+void placeChart(vtkChart* chart, int width, int height) {
+  // Room around the chart so that the title and the outer tick labels are never clipped.
+  const float w = static_cast<float>(width), h = static_cast<float>(height);
+  chart->SetLayoutStrategy(vtkChart::FILL_RECT);
+  chart->SetSize(vtkRectf(0.01f * w, 0.015f * h, 0.955f * w, 0.95f * h));
+  chart->SetRenderEmpty(true);  // axes and title even with nothing to plot
+}
+
 bool plottable(double x, bool log) { return std::isfinite(x) && (!log || x > 0.0); }
 
+PlotFrame supersampled(const PlotFrame& frame) {
+  PlotFrame f = frame;
+  f.width = std::max(frame.width, 1) * kChartSupersample;
+  f.height = std::max(frame.height, 1) * kChartSupersample;
+  return f;
+}
+
 ChartFigure::ChartFigure(const PlotFrame& frame)
-    : frame_(frame),
-      fonts_(fontSizesFor(frame.width, frame.height)),
-      scale_(std::clamp(std::min(frame.width / 1200.0, frame.height / 900.0), 0.55, 2.5)),
+    : width_(frame.width),
+      height_(frame.height),
+      frame_(supersampled(frame)),
+      fonts_(fontSizesFor(frame_.width, frame_.height)),
+      scale_(std::clamp(std::min(frame_.width / 1200.0, frame_.height / 900.0), 0.55,
+                        2.5 * kChartSupersample)),
       chart_(vtkSmartPointer<vtkChartXY>::New()),
       renderer_(vtkSmartPointer<vtkRenderer>::New()),
       bounds_{kInf, -kInf, kInf, -kInf} {
@@ -115,41 +262,35 @@ ChartFigure::ChartFigure(const PlotFrame& frame)
 }
 
 bool ChartFigure::addCurve(const Curve& curve, std::size_t index) {
-  std::vector<double> x, y;
+  Item item;
+  item.curve = curve;
+  if (curve.legendOnly) {
+    if (curve.label.empty()) return false;
+    item.legendOnly = true;
+    item.curve.colour = curve.colour.value_or(paletteColour(index));
+    items_.push_back(std::move(item));
+    ++labelled_;
+    return true;
+  }
+  item.curve.x.clear();
+  item.curve.y.clear();
+  item.curve.colour = curve.colour.value_or(paletteColour(index));
   const std::size_t n = std::min(curve.x.size(), curve.y.size());
   for (std::size_t i = 0; i < n; ++i)
     if (plottable(curve.x[i], frame_.logX) && plottable(curve.y[i], frame_.logY)) {
-      x.push_back(curve.x[i]);
-      y.push_back(curve.y[i]);
+      item.curve.x.push_back(curve.x[i]);
+      item.curve.y.push_back(curve.y[i]);
+      bounds_[0] = std::min(bounds_[0], curve.x[i]);
+      bounds_[1] = std::max(bounds_[1], curve.x[i]);
+      bounds_[2] = std::min(bounds_[2], curve.y[i]);
+      bounds_[3] = std::max(bounds_[3], curve.y[i]);
     }
-  if (x.empty()) return false;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    bounds_[0] = std::min(bounds_[0], x[i]);
-    bounds_[1] = std::max(bounds_[1], x[i]);
-    bounds_[2] = std::min(bounds_[2], y[i]);
-    bounds_[3] = std::max(bounds_[3], y[i]);
-  }
-  const int id = series_++;
-  vtkNew<vtkTable> table;
-  table->AddColumn(column("x" + std::to_string(id), x));
-  table->AddColumn(column("y" + std::to_string(id), y));
-
+  if (item.curve.x.empty()) return false;
   // A lone point cannot draw a line: show it as a marker.
-  Marker marker = curve.marker;
-  if (marker == Marker::None && (curve.line == LineStyle::None || x.size() == 1)) marker = Marker::Circle;
-  vtkPlot* plot = chart_->AddPlot(curve.line == LineStyle::None ? vtkChart::POINTS : vtkChart::LINE);
-  plot->SetInputData(table, 0, 1);
-  const Rgb c = curve.colour.value_or(paletteColour(index));
-  plot->SetColor(c.r, c.g, c.b, 255);
-  plot->SetWidth(static_cast<float>(std::max(1.0, curve.lineWidth * scale_)));
-  plot->GetPen()->SetLineType(penType(curve.line));
-  if (auto* points = vtkPlotPoints::SafeDownCast(plot)) {
-    points->SetMarkerStyle(markerStyle(marker));
-    points->SetMarkerSize(static_cast<float>(std::max(6.0, 11.0 * scale_)));
-  }
-  plot->SetLabel(curve.label);
-  plot->SetLegendVisibility(!curve.label.empty());
-  plot->SetTooltipLabelFormat("");
+  if (item.curve.marker == Marker::None &&
+      (item.curve.line == LineStyle::None || item.curve.x.size() == 1))
+    item.curve.marker = Marker::Circle;
+  items_.push_back(std::move(item));
   ++curves_;
   if (!curve.label.empty()) ++labelled_;
   return true;
@@ -157,54 +298,200 @@ bool ChartFigure::addCurve(const Curve& curve, std::size_t index) {
 
 bool ChartFigure::addArea(const std::vector<double>& x, const std::vector<double>& y, double base,
                           const Rgb& colour, double opacity) {
-  std::vector<double> xs, lo, hi;
+  Item item;
+  item.area = true;
+  item.base = base;
+  item.opacity = std::clamp(opacity, 0.0, 1.0);
+  item.curve.colour = colour;
   for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i)
     if (plottable(x[i], frame_.logX) && std::isfinite(y[i])) {
-      xs.push_back(x[i]);
-      lo.push_back(base);
-      hi.push_back(y[i]);
+      item.curve.x.push_back(x[i]);
+      item.curve.y.push_back(y[i]);
     }
-  if (xs.size() < 2) return false;
+  if (item.curve.x.size() < 2) return false;
+  items_.push_back(std::move(item));
+  return true;
+}
+
+void ChartFigure::buildCurve(const Curve& c) {
+  const Rgb colour = *c.colour;
+  const float width = static_cast<float>(std::max(1.0, c.lineWidth * scale_));
+  const bool patterned = c.line == LineStyle::Dashed || c.line == LineStyle::Dotted ||
+                         c.line == LineStyle::DashDot;
+  auto addTable = [&](const std::vector<double>& x, const std::vector<double>& y, int type) {
+    const int id = series_++;
+    vtkNew<vtkTable> table;
+    table->AddColumn(column("x" + std::to_string(id), x));
+    table->AddColumn(column("y" + std::to_string(id), y));
+    vtkPlot* plot = chart_->AddPlot(type);
+    plot->SetInputData(table, 0, 1);
+    plot->SetColor(colour.r, colour.g, colour.b, 255);
+    plot->SetWidth(width);
+    plot->SetTooltipLabelFormat("");
+    plot->SetLegendVisibility(false);
+    return plot;
+  };
+
+  if (c.line != LineStyle::None && c.x.size() >= 2) {
+    // Dashes are cut by us, in plot pixels, and drawn with a solid pen: VTK's own patterns are
+    // fixed at a few window pixels and a dotted line comes out as faint hatching.
+    std::vector<double> x, y;
+    const double plotW = 0.86 * frame_.width, plotH = 0.8 * frame_.height;  // plot area, roughly
+    dashCurve(c.x, c.y, c.line, width, range_, frame_.logX, frame_.logY, plotW, plotH, x, y);
+    vtkPlot* line = addTable(x, y, vtkChart::LINE);
+    line->GetPen()->SetLineType(vtkPen::SOLID_LINE);
+    if (auto* points = vtkPlotPoints::SafeDownCast(line)) points->SetMarkerStyle(vtkPlotPoints::NONE);
+    if (!patterned && !c.label.empty() && c.marker == Marker::None) {
+      line->SetLabel(c.label);
+      line->SetLegendVisibility(true);
+      return;
+    }
+  }
+  if (c.marker != Marker::None) {
+    vtkPlot* dots = addTable(c.x, c.y, vtkChart::POINTS);
+    if (auto* points = vtkPlotPoints::SafeDownCast(dots)) {
+      points->SetMarkerStyle(markerStyle(c.marker));
+      points->SetMarkerSize(static_cast<float>(std::max(6.0, 11.0 * scale_)));
+    }
+  }
+  if (!c.label.empty()) buildLegendProxy(c);
+}
+
+// The legend entry of a dashed or marked curve: a plot with VTK's own pen pattern and marker,
+// whose two points lie far outside the fixed axes, so that only its legend sample shows.
+void ChartFigure::buildLegendProxy(const Curve& c) {
+  const auto far = [](double lo, double hi, bool log) {
+    return log ? lo / 1e6 : lo - 1e3 * (hi - lo);
+  };
+  const double x0 = far(range_[0], range_[1], frame_.logX), y0 = far(range_[2], range_[3], frame_.logY);
+  const int id = series_++;
+  vtkNew<vtkTable> table;
+  const double x1 = frame_.logX ? x0 * 2.0 : x0 + 1e-3 * (range_[1] - range_[0]);
+  table->AddColumn(column("x" + std::to_string(id), {x0, x1}));
+  table->AddColumn(column("y" + std::to_string(id), {y0, y0}));
+  vtkPlot* plot = chart_->AddPlot(c.line == LineStyle::None ? vtkChart::POINTS : vtkChart::LINE);
+  plot->SetInputData(table, 0, 1);
+  const Rgb colour = *c.colour;
+  plot->SetColor(colour.r, colour.g, colour.b, 255);
+  plot->SetWidth(static_cast<float>(std::max(1.0, c.lineWidth * scale_)));
+  plot->GetPen()->SetLineType(penType(c.line));
+  if (auto* points = vtkPlotPoints::SafeDownCast(plot)) {
+    points->SetMarkerStyle(markerStyle(c.marker));
+    points->SetMarkerSize(static_cast<float>(std::max(6.0, 11.0 * scale_)));
+  }
+  plot->SetLabel(c.label);
+  plot->SetLegendVisibility(true);
+  plot->SetTooltipLabelFormat("");
+}
+
+void ChartFigure::buildArea(const Item& a) {
   const int id = series_++;
   vtkNew<vtkTable> table;
   const std::string sx = "ax" + std::to_string(id), slo = "alo" + std::to_string(id),
                     shi = "ahi" + std::to_string(id);
-  table->AddColumn(column(sx, xs));
-  table->AddColumn(column(slo, lo));
-  table->AddColumn(column(shi, hi));
+  table->AddColumn(column(sx, a.curve.x));
+  table->AddColumn(column(slo, std::vector<double>(a.curve.x.size(), a.base)));
+  table->AddColumn(column(shi, a.curve.y));
   auto* area = vtkPlotArea::SafeDownCast(chart_->AddPlot(vtkChart::AREA));
-  if (!area) return false;
+  if (!area) return;
   area->SetInputData(table);
   area->SetInputArray(0, sx);
   area->SetInputArray(1, slo);
   area->SetInputArray(2, shi);
-  area->SetColor(colour.r, colour.g, colour.b, static_cast<unsigned char>(std::clamp(opacity, 0.0, 1.0) * 255));
+  const Rgb c = *a.curve.colour;
+  area->SetColor(c.r, c.g, c.b, static_cast<unsigned char>(a.opacity * 255));
   area->SetLegendVisibility(false);
-  return true;
+}
+
+// The corner whose legend-sized box holds the fewest data points (lines sampled along their
+// segments, fills down to their base), so that the legend hides as little as possible.
+LegendCorner ChartFigure::chooseLegendCorner() const {
+  std::size_t entries = 0, longest = 0;
+  for (const Item& it : items_)
+    if (!it.area && !it.curve.label.empty()) {
+      ++entries;
+      longest = std::max(longest, it.curve.label.size());
+    }
+  const double plotW = 0.86 * frame_.width, plotH = 0.8 * frame_.height;
+  const double boxW = std::min(0.9, (60 * scale_ + 0.62 * fonts_.legend * longest + 20 * scale_) / plotW);
+  const double boxH = std::min(0.9, (entries * 1.3 * fonts_.legend + 12 * scale_) / plotH);
+  auto nx = [&](double x) {
+    return frame_.logX ? (std::log10(x) - std::log10(range_[0])) / (std::log10(range_[1]) - std::log10(range_[0]))
+                       : (x - range_[0]) / (range_[1] - range_[0]);
+  };
+  auto ny = [&](double y) {
+    return frame_.logY ? (std::log10(y) - std::log10(range_[2])) / (std::log10(range_[3]) - std::log10(range_[2]))
+                       : (y - range_[2]) / (range_[3] - range_[2]);
+  };
+  const LegendCorner order[4] = {LegendCorner::TopRight, LegendCorner::TopLeft, LegendCorner::BottomRight,
+                                 LegendCorner::BottomLeft};
+  std::size_t count[4] = {0, 0, 0, 0};
+  auto tally = [&](double u, double v) {
+    if (!std::isfinite(u) || !std::isfinite(v)) return;
+    const bool right = u > 1.0 - boxW, left = u < boxW, top = v > 1.0 - boxH, bottom = v < boxH;
+    count[0] += right && top;
+    count[1] += left && top;
+    count[2] += right && bottom;
+    count[3] += left && bottom;
+  };
+  for (const Item& it : items_) {
+    if (it.legendOnly) continue;
+    const auto& x = it.curve.x;
+    const auto& y = it.curve.y;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double u = nx(x[i]), v = ny(y[i]);
+      if (it.area) {
+        const double b = ny(it.base);
+        for (int k = 0; k <= 10; ++k) tally(u, b + (v - b) * k / 10.0);
+      } else {
+        tally(u, v);
+        if (i + 1 < x.size() && it.curve.line != LineStyle::None) {
+          const double u2 = nx(x[i + 1]), v2 = ny(y[i + 1]);
+          for (int k = 1; k < 10; ++k) tally(u + (u2 - u) * k / 10.0, v + (v2 - v) * k / 10.0);
+        }
+      }
+    }
+  }
+  int best = 0;
+  for (int k = 1; k < 4; ++k)
+    if (count[k] < count[best]) best = k;
+  return order[best];
 }
 
 void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* context) {
+  placeChart(chart_, frame_.width, frame_.height);
   chart_->SetTitle(frame_.title);
   setFont(chart_->GetTitleProperties(), fonts_.title, true);
-  styleAxis(chart_->GetAxis(vtkAxis::BOTTOM), frame_.xLabel, frame_.logX, fonts_);
-  styleAxis(chart_->GetAxis(vtkAxis::LEFT), frame_.yLabel, frame_.logY, fonts_);
-  rangeAxis(chart_->GetAxis(vtkAxis::BOTTOM), frame_.xMin, frame_.xMax, bounds_[0], bounds_[1], frame_.logX);
-  rangeAxis(chart_->GetAxis(vtkAxis::LEFT), frame_.yMin, frame_.yMax, bounds_[2], bounds_[3], frame_.logY);
+  vtkAxis* xAxis = chart_->GetAxis(vtkAxis::BOTTOM);
+  vtkAxis* yAxis = chart_->GetAxis(vtkAxis::LEFT);
+  styleAxis(xAxis, frame_.xLabel, frame_.logX, fonts_);
+  styleAxis(yAxis, frame_.yLabel, frame_.logY, fonts_);
+  const auto xr = axisRange(frame_.xMin, frame_.xMax, bounds_[0], bounds_[1], frame_.logX);
+  const auto yr = axisRange(frame_.yMin, frame_.yMax, bounds_[2], bounds_[3], frame_.logY);
+  range_ = {xr[0], xr[1], yr[0], yr[1]};
+  fixAxis(xAxis, xr, frame_.logX);
+  fixAxis(yAxis, yr, frame_.logY);
+  if (!frame_.logX) niceTicks(xAxis, xr[0], xr[1], 0.84 * frame_.width, fonts_.axisLabels, true);
+  if (!frame_.logY) niceTicks(yAxis, yr[0], yr[1], 0.78 * frame_.height, fonts_.axisLabels, false);
 
-  chart_->SetShowLegend(labelled_ > 1);
-  if (vtkChartLegend* legend = chart_->GetLegend()) {
-    const bool right = frame_.legend == LegendCorner::TopRight || frame_.legend == LegendCorner::BottomRight;
-    const bool top = frame_.legend == LegendCorner::TopRight || frame_.legend == LegendCorner::TopLeft;
-    legend->SetHorizontalAlignment(right ? vtkChartLegend::RIGHT : vtkChartLegend::LEFT);
-    legend->SetVerticalAlignment(top ? vtkChartLegend::TOP : vtkChartLegend::BOTTOM);
-    legend->SetLabelSize(fonts_.legend);
-    setFont(legend->GetLabelProperties(), fonts_.legend);
-    legend->SetSymbolWidth(static_cast<int>(60 * scale_));
-    legend->GetBrush()->SetColor(255, 255, 255, 230);
+  for (const Item& item : items_) {
+    if (item.area)
+      buildArea(item);
+    else if (item.legendOnly)
+      buildLegendProxy(item.curve);
+    else
+      buildCurve(item.curve);
   }
 
   vtkNew<vtkTextActor> note;
   if (curves_ == 0) {
+    // VTK draws no axes without a visible plot: add an invisible one inside the frame.
+    Curve frameOnly;
+    frameOnly.colour = Rgb{255, 255, 255};
+    frameOnly.x = {xr[0], xr[1]};
+    frameOnly.y = {yr[0], yr[1]};
+    buildCurve(frameOnly);
+    chart_->GetPlot(chart_->GetNumberOfPlots() - 1)->SetColor(255, 255, 255, 0);
     note->SetInput("no data");
     setFont(note->GetTextProperty(), fonts_.title);
     note->GetTextProperty()->SetColor(0.45, 0.45, 0.45);
@@ -214,7 +501,22 @@ void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* cont
     note->SetPosition(0.5, 0.5);
     renderer_->AddActor2D(note);
   }
-  renderToPng(renderer_.GetPointer(), frame_.width, frame_.height, png, context);
+
+  chart_->SetShowLegend(labelled_ > 1);
+  if (vtkChartLegend* legend = chart_->GetLegend()) {
+    const LegendCorner corner = frame_.legend == LegendCorner::Auto ? chooseLegendCorner() : frame_.legend;
+    const bool right = corner == LegendCorner::TopRight || corner == LegendCorner::BottomRight;
+    const bool top = corner == LegendCorner::TopRight || corner == LegendCorner::TopLeft;
+    legend->SetPadding(static_cast<int>(std::max(5.0, 8.0 * scale_)));
+    legend->SetHorizontalAlignment(right ? vtkChartLegend::RIGHT : vtkChartLegend::LEFT);
+    legend->SetVerticalAlignment(top ? vtkChartLegend::TOP : vtkChartLegend::BOTTOM);
+    legend->SetLabelSize(fonts_.legend);
+    setFont(legend->GetLabelProperties(), fonts_.legend);
+    legend->SetSymbolWidth(static_cast<int>(60 * scale_));
+    legend->GetBrush()->SetColor(255, 255, 255, 230);
+  }
+
+  renderToPng(renderer_.GetPointer(), width_, height_, png, context, kChartSupersample);
   if (curves_ == 0) renderer_->RemoveActor2D(note);
 }
 

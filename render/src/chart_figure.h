@@ -2,6 +2,9 @@
 // Internal: a vtkChartXY in its own renderer, styled from a PlotFrame. Shared by line plots and
 // histograms so that every chart looks the same.
 
+#include <vtkAxis.h>
+#include <vtkChartXY.h>
+#include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
 #include <array>
@@ -12,32 +15,50 @@
 #include "silodem/render/plot_frame.h"
 #include "text_style.h"
 
-class vtkChartXY;
-class vtkRenderer;
-
 namespace silodem::render::detail {
+
+// Charts could be drawn at this many times their size and averaged down (smooth lines without
+// multisampling, see offscreen_context.cpp). Kept at 1: VTK sizes its dash patterns and tick
+// density in window pixels, so at 2 dotted fit lines fade to a pale blur and ticks crowd.
+inline constexpr int kChartSupersample = 1;
+
+// The frame as laid out in the supersampled window: every pixel size multiplied.
+PlotFrame supersampled(const PlotFrame& frame);
 
 class ChartFigure {
  public:
   explicit ChartFigure(const PlotFrame& frame);
 
-  // Adds the curve's finite points (and, on log axes, positive ones). Returns false, adding
+  // Keeps the curve's finite points (and, on log axes, positive ones). Returns false, adding
   // nothing, when no point is left. `index` picks the default colour.
   bool addCurve(const Curve& curve, std::size_t index);
 
-  // Adds a filled band between y = base and the curve (histograms), drawn under the lines.
+  // A filled band between y = base and the curve (histograms). Items are drawn in the order
+  // they were added, so add fills before the outlines that go on top.
   bool addArea(const std::vector<double>& x, const std::vector<double>& y, double base,
                const Rgb& colour, double opacity);
 
-  // Sets axes, legend and the "no data" note, then writes the PNG.
+  // Fixes the axes, builds the plots, legend and "no data" note, then writes the PNG.
   void write(const std::filesystem::path& png, OffscreenContext* context);
 
-  vtkChartXY* chart() { return chart_; }
-  const FontSizes& fonts() const { return fonts_; }
-  double scale() const { return scale_; }
-
  private:
-  PlotFrame frame_;
+  struct Item {
+    Curve curve;            // filtered; for an area: x, y = top
+    bool area = false;
+    bool legendOnly = false;
+    double base = 0.0;      // area only
+    double opacity = 1.0;   // area only
+  };
+  void buildCurve(const Curve& c);
+  void buildArea(const Item& a);
+  void buildLegendProxy(const Curve& c);
+  LegendCorner chooseLegendCorner() const;
+
+  std::vector<Item> items_;
+  std::array<double, 4> range_{};  // the axes as fixed in write(): xlo, xhi, ylo, yhi
+
+  int width_, height_;  // of the PNG
+  PlotFrame frame_;     // supersampled
   FontSizes fonts_;
   double scale_;
   vtkSmartPointer<vtkChartXY> chart_;
@@ -47,6 +68,20 @@ class ChartFigure {
   int labelled_ = 0;
   int series_ = 0;  // unique column names
 };
+
+// Breaks a polyline into a dash pattern: NaN points separate the pieces, which vtkPlotLine
+// draws as gaps. Lengths are in pixels of a plot area of `pixels` (x, y) spanning `range`
+// (xlo, xhi, ylo, yhi; log axes measured in decades). Solid and None come back unchanged.
+void dashCurve(const std::vector<double>& x, const std::vector<double>& y, LineStyle style,
+               double lineWidth, const std::array<double, 4>& range, bool logX, bool logY,
+               double pixelsX, double pixelsY, std::vector<double>& outX, std::vector<double>& outY);
+
+// Tick positions and labels at round steps (1, 2, 2.5, 5 x 10^k) inside [lo, hi], as many as
+// fit along `pixels` at this font size. For linear axes.
+void niceTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, bool horizontal);
+
+// Lays the chart out inside the image with margins (FILL_RECT), axes drawn even when empty.
+void placeChart(vtkChart* chart, int width, int height);
 
 // True when x is usable on an axis of this kind.
 bool plottable(double x, bool log);

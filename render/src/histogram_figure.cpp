@@ -46,6 +46,18 @@ void renderHistogram(const std::vector<HistogramSeries>& series, const Histogram
                      const std::filesystem::path& png, OffscreenContext* context) {
   PlotFrame frame = options.frame;
   if (!std::isfinite(frame.yMin) && !frame.logY) frame.yMin = 0.0;  // bars stand on zero
+  // The x axis spans the bins exactly: padding would suggest empty bins that do not exist.
+  double lo = INFINITY, hi = -INFINITY;
+  for (const HistogramSeries& s : series)
+    for (double e : s.binEdges)
+      if (detail::plottable(e, frame.logX)) {
+        lo = std::min(lo, e);
+        hi = std::max(hi, e);
+      }
+  if (hi > lo) {
+    if (!std::isfinite(frame.xMin)) frame.xMin = lo;
+    if (!std::isfinite(frame.xMax)) frame.xMax = hi;
+  }
   detail::ChartFigure figure(frame);
 
   std::vector<Curve> outlines;

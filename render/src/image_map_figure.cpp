@@ -61,7 +61,7 @@ void addDiverging(vtkColorTransferFunction* f, double limit) {
 
 void renderImageMap(const GridMap& map, const ImageMapOptions& options,
                     const std::filesystem::path& png, OffscreenContext* context) {
-  const PlotFrame& frame = options.frame;
+  const PlotFrame frame = detail::supersampled(options.frame);
   const std::size_t nx = map.xEdges.size() > 1 ? map.xEdges.size() - 1 : 0;
   const std::size_t ny = std::min(map.yEdges.size() > 1 ? map.yEdges.size() - 1 : 0, map.values.size());
   double lo = INFINITY, hi = -INFINITY;
@@ -72,7 +72,7 @@ void renderImageMap(const GridMap& map, const ImageMapOptions& options,
         hi = std::max(hi, map.values[j][i]);
       }
   if (nx == 0 || ny == 0 || !(lo <= hi) || !uniformEdges(map.xEdges) || !uniformEdges(map.yEdges)) {
-    detail::ChartFigure empty(frame);  // axes, title and a "no data" note
+    detail::ChartFigure empty(options.frame);  // axes, title and a "no data" note
     empty.write(png, context);
     return;
   }
@@ -121,6 +121,7 @@ void renderImageMap(const GridMap& map, const ImageMapOptions& options,
   vtkNew<vtkChartHistogram2D> chart;
   chart->SetInputData(image);
   chart->SetTransferFunction(colours);
+  detail::placeChart(chart, frame.width, frame.height);
   chart->SetTitle(frame.title);
   detail::setFont(chart->GetTitleProperties(), fonts.title, true);
   struct AxisSpec {
@@ -137,6 +138,9 @@ void renderImageMap(const GridMap& map, const ImageMapOptions& options,
     axis->SetBehavior(vtkAxis::FIXED);
     axis->SetRange(a.lo, a.hi);
     axis->SetGridVisible(false);
+    const bool horizontal = a.which == vtkAxis::BOTTOM;
+    detail::niceTicks(axis, a.lo, a.hi, horizontal ? 0.75 * frame.width : 0.78 * frame.height, fonts.axisLabels,
+                      horizontal);
   }
   if (auto* legend = vtkColorLegend::SafeDownCast(chart->GetLegend())) {
     legend->SetTitle(options.colourBarLabel);
@@ -144,6 +148,7 @@ void renderImageMap(const GridMap& map, const ImageMapOptions& options,
     if (vtkAxis* axis = LegendAxis::of(legend)) {
       detail::setFont(axis->GetLabelProperties(), fonts.axisLabels);
       detail::setFont(axis->GetTitleProperties(), fonts.axisTitle, true);
+      detail::niceTicks(axis, cLo, cHi, 0.78 * frame.height, fonts.axisLabels, false);
     }
   }
 
@@ -152,7 +157,8 @@ void renderImageMap(const GridMap& map, const ImageMapOptions& options,
   vtkNew<vtkContextActor> actor;
   actor->GetScene()->AddItem(chart);
   renderer->AddActor(actor);
-  renderToPng(renderer.GetPointer(), frame.width, frame.height, png, context);
+  renderToPng(renderer.GetPointer(), options.frame.width, options.frame.height, png, context,
+              detail::kChartSupersample);
 }
 
 }  // namespace silodem::render

@@ -89,6 +89,9 @@ OffscreenContext::OffscreenContext(int width, int height) : impl_(std::make_uniq
   w->SetIsCurrent(true);
   w->SetReadyForRendering(true);
   w->SetOwnContext(0);
+  // No multisampling: with it, VTK 9.1 drops rows out of text glyphs at some positions (the
+  // descenders of axis titles). Charts are supersampled instead (renderToPng's `supersample`).
+  w->SetMultiSamples(0);
   // Lambdas, not free functions: they need the private Impl. VTK asks to make current before
   // every render (the buffer follows the window size) and asks whether it is current.
   impl_->makeCurrent->SetCallback([](vtkObject* caller, unsigned long, void* clientData, void*) {

@@ -5,6 +5,7 @@
 #include <vtkContextView.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
+#include <vtkImageShrink3D.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkRenderer.h>
@@ -62,17 +63,19 @@ fs::path temporaryBeside(const fs::path& target) {
 }  // namespace
 
 void renderToPng(const std::vector<vtkRenderer*>& layers, int width, int height, const fs::path& png,
-                 OffscreenContext* context) {
-  if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
+                 OffscreenContext* context, int supersample) {
+  supersample = std::clamp(supersample, 1, 4);
+  if (width <= 0 || height <= 0 || width * supersample > 16384 || height * supersample > 16384)
     throw RenderError(png.string() + ": image size " + std::to_string(width) + "x" +
-                      std::to_string(height) + " is outside 1..16384");
+                      std::to_string(height) + " (x" + std::to_string(supersample) +
+                      ") is outside 1..16384");
   std::unique_ptr<OffscreenContext> own;
   if (!context) {
     own = std::make_unique<OffscreenContext>(width, height);
     context = own.get();
   }
   vtkGenericOpenGLRenderWindow* window = context->window();
-  window->SetSize(width, height);
+  window->SetSize(width * supersample, height * supersample);
 
   vtkSmartPointer<vtkImageData> image = vtkSmartPointer<vtkImageData>::New();
   {
@@ -84,7 +87,16 @@ void renderToPng(const std::vector<vtkRenderer*>& layers, int width, int height,
     grab->ReadFrontBufferOff();  // VTK draws into the back buffer of its own framebuffer
     grab->ShouldRerenderOff();   // else it renders a second time
     grab->Update();
-    image->DeepCopy(grab->GetOutput());
+    if (supersample > 1) {
+      vtkNew<vtkImageShrink3D> shrink;  // box filter: the mean of each s x s block
+      shrink->SetInputConnection(grab->GetOutputPort());
+      shrink->SetShrinkFactors(supersample, supersample, 1);
+      shrink->AveragingOn();
+      shrink->Update();
+      image->DeepCopy(shrink->GetOutput());
+    } else {
+      image->DeepCopy(grab->GetOutput());
+    }
   }
 
   const ImageStats stats = inspectImage(image);

@@ -24,7 +24,7 @@ const std::string& fontFile(bool bold) {
 }  // namespace
 
 FontSizes fontSizesFor(int width, int height) {
-  const double s = std::clamp(std::min(width / 1200.0, height / 900.0), 0.55, 2.5);
+  const double s = std::clamp(std::min(width / 1200.0, height / 900.0), 0.55, 5.0);
   auto px = [s](double base) { return std::max(9, static_cast<int>(base * s + 0.5)); };
   return {px(30), px(24), px(20), px(20)};
 }

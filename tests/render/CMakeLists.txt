@@ -1,10 +1,20 @@
 # render_tests: every figure type from small synthetic fixtures, checked by its pixels.
 find_package(GTest REQUIRED)
+# The tests build a few VTK scenes of their own (sphere, black image, a context view).
+find_package(VTK 9 REQUIRED COMPONENTS
+  ChartsCore CommonCore FiltersSources InteractionStyle RenderingContextOpenGL2 RenderingCore
+  RenderingOpenGL2 ViewsContext2D)
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 REQUIRED)  # the fixtures write result.json
+endif()
 
 add_executable(render_tests
   test_offscreen.cpp
+  test_particles.cpp
+  test_plots.cpp
+  test_study.cpp
 )
-target_link_libraries(render_tests PRIVATE silodem_render GTest::gtest_main)
+target_link_libraries(render_tests PRIVATE silodem_render GTest::gtest_main nlohmann_json::nlohmann_json)
 # The GLEW overrides of silodem_render must be exported from the executable (docs/rendering.md).
 set_target_properties(render_tests PROPERTIES ENABLE_EXPORTS ON)
 # The tests build VTK scenes themselves (black-image checks), so they need VTK's factories too.

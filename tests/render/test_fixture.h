@@ -28,3 +28,33 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+#include <cmath>
+#include <vector>
+
+// A settled-looking packing in a cylinder: a jittered simple-cubic lattice of spheres of
+// diameter 1 (d), radius `cylinder`, from z = 0.5 to `height`; particles below z = 2 are the
+// fixed base. Deterministic for a given seed.
+struct SyntheticPacking {
+  std::vector<double> x, y, z, radius, zInitial;
+  std::vector<int> immobile;
+  std::size_t size() const { return x.size(); }
+};
+
+inline SyntheticPacking makePacking(double cylinder, double height, unsigned seed = 7) {
+  SyntheticPacking p;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.04, 0.04);
+  for (double z = 0.5; z <= height; z += 1.0)
+    for (double yy = -cylinder + 0.5; yy <= cylinder - 0.5; yy += 1.0)
+      for (double xx = -cylinder + 0.5; xx <= cylinder - 0.5; xx += 1.0) {
+        if (std::hypot(xx, yy) > cylinder - 0.5) continue;
+        p.x.push_back(xx + jitter(rng));
+        p.y.push_back(yy + jitter(rng));
+        p.z.push_back(z + jitter(rng));
+        p.radius.push_back(0.5);
+        p.zInitial.push_back(p.z.back());
+        p.immobile.push_back(z < 2.0 ? 1 : 0);
+      }
+  return p;
+}

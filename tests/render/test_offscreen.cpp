@@ -3,6 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <vtkActor.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkFloatArray.h>
+#include <vtkPlot.h>
+#include <vtkTable.h>
 #include <vtkNew.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
@@ -85,4 +91,34 @@ TEST(ImageCheck, ReportsUniformAndMissingFiles) {
   blank.uniform = true;
   EXPECT_THROW(requireDrawn(blank, "x"), RenderError);
   EXPECT_THROW(inspectPng("/nonexistent/none.png"), RenderError);
+}
+
+TEST(Offscreen, ContextViewRendersAndKeepsItsRenderer) {
+  TempDir dir("view");
+  vtkNew<vtkContextView> view;
+  view->GetRenderer()->SetBackground(1, 1, 1);
+  vtkNew<vtkChartXY> chart;
+  view->GetScene()->AddItem(chart);
+  vtkNew<vtkTable> table;
+  vtkNew<vtkFloatArray> x, y;
+  x->SetName("x");
+  y->SetName("y");
+  table->AddColumn(x);
+  table->AddColumn(y);
+  table->SetNumberOfRows(20);
+  for (int i = 0; i < 20; ++i) {
+    table->SetValue(i, 0, i);
+    table->SetValue(i, 1, i * i);
+  }
+  vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+  line->SetInputData(table, 0, 1);
+  line->SetColor(200, 30, 30, 255);
+  line->SetWidth(4.0);
+  const fs::path png = dir.path() / "view.png";
+  renderToPng(view.GetPointer(), 400, 300, png);
+  const ImageStats s = inspectPng(png, {Rgb{200, 30, 30}}, 50.0);
+  EXPECT_EQ(s.width, 400);
+  EXPECT_GT(s.fractions[0], 1e-3);
+  // The renderer went back to the view.
+  EXPECT_EQ(view->GetRenderer()->GetRenderWindow(), view->GetRenderWindow());
 }

@@ -23,6 +23,8 @@ struct Curve {
   LineStyle line = LineStyle::Solid;
   Marker marker = Marker::None;
   float lineWidth = 3.0f;   // pixels at 1200 x 900, scaled with the figure
+  // A key for a style (e.g. "Janssen fit" dotted, grey): shown in the legend only; x, y unused.
+  bool legendOnly = false;
 };
 
 // Writes the chart to `png` (PNG, frame.width x frame.height). Curves without a single finite

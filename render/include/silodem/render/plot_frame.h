@@ -6,7 +6,8 @@
 
 namespace silodem::render {
 
-enum class LegendCorner { TopRight, TopLeft, BottomRight, BottomLeft };
+// Auto puts the legend in the corner where it covers the fewest data points.
+enum class LegendCorner { Auto, TopRight, TopLeft, BottomRight, BottomLeft };
 
 struct PlotFrame {
   std::string title;
@@ -22,7 +23,7 @@ struct PlotFrame {
   double yMin = std::numeric_limits<double>::quiet_NaN();
   double yMax = std::numeric_limits<double>::quiet_NaN();
   // A legend is drawn when more than one curve carries a label.
-  LegendCorner legend = LegendCorner::TopRight;
+  LegendCorner legend = LegendCorner::Auto;
 };
 
 }  // namespace silodem::render

@@ -17,12 +17,16 @@ class OffscreenContext;
 // uniform (e.g. all black) or empty image throws RenderError and leaves no file.
 // `context` may be null: a fresh one is made for this call (slower: shaders compile again).
 // The renderers are removed from the window afterwards; the caller keeps ownership.
+// `supersample` > 1 renders at that many times the size and averages down to width x height
+// (smooth lines without multisampling); the scene must then be laid out for the larger size.
 void renderToPng(const std::vector<vtkRenderer*>& layers, int width, int height,
-                 const std::filesystem::path& png, OffscreenContext* context = nullptr);
+                 const std::filesystem::path& png, OffscreenContext* context = nullptr,
+                 int supersample = 1);
 
 inline void renderToPng(vtkRenderer* renderer, int width, int height,
-                        const std::filesystem::path& png, OffscreenContext* context = nullptr) {
-  renderToPng(std::vector<vtkRenderer*>{renderer}, width, height, png, context);
+                        const std::filesystem::path& png, OffscreenContext* context = nullptr,
+                        int supersample = 1) {
+  renderToPng(std::vector<vtkRenderer*>{renderer}, width, height, png, context, supersample);
 }
 
 // A vtkContextView (charts) drawn the same way: its renderer is lent to the off-screen window
