@@ -15,6 +15,8 @@ silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp te
 silodem_test(test_fits test_fits.cpp)
 silodem_test(test_measurements test_measurements.cpp)
 silodem_test(test_config test_config.cpp)
+silodem_test(test_study test_study.cpp)
+target_compile_definitions(test_study PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(SILODEM_RENDER)
   add_subdirectory(render)
 endif()

@@ -1,0 +1,155 @@
+// Studies end to end: packing files round-trip exactly, a frictionless-wall packing at rest
+// has the hydrostatic base stress, and tiny upward / downward sweeps show the paper's effect
+// on the apparent mass, in JSON that validates against the documented schema.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "json_schema_check.h"
+#include "silodem/studies/atomic_file.h"
+#include "silodem/studies/config_io.h"
+#include "silodem/studies/measurements.h"
+#include "silodem/studies/scenes.h"
+#include "silodem/studies/state_file.h"
+#include "silodem/studies/study.h"
+
+using namespace silodem;
+using namespace silodem::studies;
+namespace fs = std::filesystem;
+
+namespace {
+
+Simulation column(double muWall, int n, uint64_t seed) {
+  SceneConfig c;
+  c.cylinderRadius = 3;
+  c.contact.mu_wall = muWall;
+  Simulation sim(c);
+  std::mt19937_64 rng(seed);
+  BaseSpec b;
+  b.radius = 3;
+  addRoughBase(sim, b, rng);
+  addLatticeColumn(sim, 3, 3.0, n, 1.1, rng);
+  return sim;
+}
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("silodem-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(PackingFile, SaveLoadContinueEqualsNotSaving) {
+  Simulation a = column(0.5, 150, 21);
+  ASSERT_TRUE(a.step(15000));
+  const fs::path dir = tempDir("roundtrip");
+  const std::string path = (dir / "p.state").string();
+  saveStateFile(path, a.saveState(), {{"kind", "test"}});
+  nlohmann::json header;
+  const EngineState loaded = loadStateFile(path, header);
+  EXPECT_EQ(header["kind"], "test");
+  Simulation b(a.config());
+  b.loadState(loaded);
+  ASSERT_TRUE(a.step(10000));
+  ASSERT_TRUE(b.step(10000));
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  EXPECT_EQ(0, std::memcmp(pa.pos.data(), pb.pos.data(), pa.size() * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(pa.omega.data(), pb.omega.data(), pa.size() * sizeof(Vec3)));
+  fs::remove_all(dir);
+}
+
+TEST(PackingFile, CorruptionIsRefused) {
+  Simulation a = column(0.5, 50, 2);
+  ASSERT_TRUE(a.step(100));
+  std::string bytes = encodeState(a.saveState(), {{"kind", "test"}});
+  nlohmann::json h;
+  EXPECT_NO_THROW(decodeState(bytes, h, "ok"));
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  EXPECT_THROW(decodeState(flipped, h, "flipped"), StateFileError);
+  EXPECT_THROW(decodeState(bytes.substr(0, bytes.size() - 9), h, "truncated"), StateFileError);
+  EXPECT_THROW(decodeState("not a state", h, "junk"), StateFileError);
+}
+
+TEST(StressAtRest, FrictionlessWallGivesWeightPerAreaAtTheBase) {
+  Simulation sim = column(0.0, 600, 4);
+  ASSERT_TRUE(settle(sim, 1e-8, 80.0));
+  const std::vector<ContactRecord> contacts = sim.contacts();
+  const SnapshotView v = makeSnapshotView(sim.particles(), contacts, sim.config());
+  const double top = baseTop(v);
+  const Height h = pileHeight(v);
+  StressProfileOptions o;
+  o.slabThickness = 1;
+  const StressProfile sp = stressProfile(v, top, h.z0, o);
+  ASSERT_GT(sp.z.size(), 5u);
+  // With no wall friction a slab carries the weight of every grain above its mid-plane,
+  // spread over the cross-section.
+  // The first slab reaches into the rough base, whose grains' halves of the contact virial
+  // belong to no slab (it reads ~7 % low); the slabs above it are bulk.
+  for (int k = 1; k <= 3; ++k) {
+    double above = 0;
+    for (size_t i = 0; i < sim.particles().size(); ++i)
+      if (!sim.particles().immobile[i] && sim.particles().pos[i].z > sp.z[k]) above += sim.particles().mass[i];
+    EXPECT_NEAR(sp.sigmaZZ[k] / (above / (M_PI * 9.0)), 1.0, 0.02) << "slab at z = " << sp.z[k];
+  }
+  EXPECT_NEAR(apparentMass(v).value, 1.0, 0.02);
+}
+
+class TinySweeps : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { cache_ = tempDir("cache"); }
+  static void TearDownTestSuite() { fs::remove_all(cache_); }
+  static nlohmann::json run(const std::string& study) {
+    const ResolvedConfig rc = resolveConfig(study, "tiny", "", {});
+    StudyOptions o;
+    o.outDir = (cache_ / study).string();
+    o.packingCache = cache_.string();
+    o.provenance = {"test", "test", "test"};
+    return runStudy(rc.config, rc.json, o);
+  }
+  static void checkSchema(const nlohmann::json& r) {
+    const nlohmann::json schema =
+        nlohmann::json::parse(readFile(std::string(SILODEM_SOURCE_DIR) + "/studies/result.schema.json"));
+    const std::vector<std::string> errors = silodem::testing::validateAgainst(r, schema);
+    for (const std::string& e : errors) ADD_FAILURE() << e;
+    // What is on disk is what was returned.
+    EXPECT_EQ(r, nlohmann::json::parse(readFile(r["config"]["study"].get<std::string>() == "upward-sweep"
+                                                    ? (cache_ / "upward-sweep" / "result.json").string()
+                                                    : (cache_ / "downward-sweep" / "result.json").string())));
+  }
+  static double snapValue(const nlohmann::json& run, const std::string& label, const char* key) {
+    for (const auto& s : run["snapshots"])
+      if (s["label"] == label) return s[key]["value"].get<double>();
+    return NAN;
+  }
+  static fs::path cache_;
+};
+fs::path TinySweeps::cache_;
+
+TEST_F(TinySweeps, UpwardWallLowersTheApparentMass) {
+  const nlohmann::json r = run("upward-sweep");
+  checkSchema(r);
+  ASSERT_EQ(r["runs"].size(), 1u);
+  const nlohmann::json& run0 = r["runs"][0];
+  const double start = snapValue(run0, "start", "apparent_mass");
+  const double stop = snapValue(run0, "stop", "apparent_mass");
+  EXPECT_LT(stop, start - 0.05) << "start " << start << " stop " << stop;
+  EXPECT_TRUE(r["complete"].get<bool>());
+  EXPECT_TRUE(fs::exists(cache_ / "upward-sweep" / run0["snapshots"][0]["particles_file"].get<std::string>()));
+}
+
+TEST_F(TinySweeps, DownwardWallRaisesTheApparentMass) {
+  const nlohmann::json r = run("downward-sweep");
+  checkSchema(r);
+  const nlohmann::json& run0 = r["runs"][0];
+  const double start = snapValue(run0, "start", "apparent_mass");
+  const double stop = snapValue(run0, "stop", "apparent_mass");
+  EXPECT_GT(stop, start + 0.05) << "start " << start << " stop " << stop;
+}
