@@ -10,6 +10,9 @@
 
 #include "silodem/engine/simulation.h"
 #include "silodem/studies/scenes.h"
+#include "silodem/studies/state_file.h"
+
+#include <filesystem>
 
 namespace silodem::app {
 
@@ -29,8 +32,20 @@ SceneConfig benchConfig(double radius, const std::string& variant) {
 }
 
 // A dense packing: a rough base, a loose lattice column, let fall and settle until slow.
-Packing buildPacking(int n, double radius, const std::string& variant) {
-  SceneConfig c = benchConfig(radius, variant);
+// Settling costs far more than the timing, so packings are cached when a folder is given.
+Packing buildPacking(int n, double radius, const std::string& variant, const std::string& cacheDir) {
+  std::string path;
+  if (!cacheDir.empty()) {
+    std::filesystem::create_directories(cacheDir);
+    path = cacheDir + "/bench-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(radius)) + ".state";
+    if (std::filesystem::exists(path)) {
+      nlohmann::json header;
+      EngineState st = studies::loadStateFile(path, header);
+      return {radius, std::move(st), benchConfig(radius, variant)};
+    }
+  }
+  // Always settled with friction, so every variant is timed on the same contacts.
+  SceneConfig c = benchConfig(radius, "paper");
   c.threads = 2;
   Simulation sim(c);
   std::mt19937_64 rng(2024);
@@ -40,7 +55,9 @@ Packing buildPacking(int n, double radius, const std::string& variant) {
   studies::addLatticeColumn(sim, radius, 2.8, n, 1.05, rng);
   studies::settle(sim, 1e-4, 30.0, 2000);
   sim.setThreads(1);
-  return {radius, sim.saveState(), c};
+  Packing pk{radius, sim.saveState(), benchConfig(radius, variant)};
+  if (!path.empty()) studies::saveStateFile(path, pk.state, {{"kind", "bench packing"}, {"n", n}, {"radius", radius}});
+  return pk;
 }
 
 struct Timing {
@@ -107,7 +124,7 @@ int runBench(const BenchOptions& o) {
   if (o.largeN > 0) cases.push_back({"large", o.largeN, 10.0});
   for (const Case& cs : cases) {
     std::fprintf(stderr, "bench: settling the %s packing (%d grains, R = %g d)...\n", cs.name, cs.n, cs.radius);
-    const Packing pk = buildPacking(cs.n, cs.radius, o.variant);
+    const Packing pk = buildPacking(cs.n, cs.radius, o.variant, o.cacheDir);
     if (!o.lammpsData.empty() && std::string(cs.name) == "small") writeLammpsData(pk, o.lammpsData);
     nlohmann::json jc;
     jc["mobile"] = cs.n;

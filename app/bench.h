@@ -13,6 +13,7 @@ struct BenchOptions {
   bool json = false;
   std::string lammpsData;   // if set: write the small packing as a LAMMPS data file
   std::string variant = "paper";  // "paper", "frictionless": which scene to time
+  std::string cacheDir = "silodem-out/bench-cache";  // settled packings kept here; empty: none
 };
 
 int runBench(const BenchOptions& options);

@@ -161,28 +161,38 @@ void Simulation::Impl::stepOnce(Impl& s) {
 
   const Vec3 g = s.cfg.gravity;
   const double mu = s.cfg.contact.mu;
-  const int32_t* off = s.list.offsets.data();
-  const int32_t* partner = s.list.partner.data();
-  Vec3* shear = PF ? s.list.shear.data() : nullptr;
-  Vec3* reacF = s.reacF.data();
-  Vec3* reacT = s.reacT.data();
+  const int32_t* __restrict off = s.list.offsets.data();
+  const int32_t* __restrict partner = s.list.partner.data();
+  Vec3* __restrict shear = PF ? s.list.shear.data() : nullptr;
+  Vec3* __restrict reacF = s.reacF.data();
+  Vec3* __restrict reacT = s.reacT.data();
   const LawConstants lc = s.lc;
   // Dashpots see the half-step velocities, as in LAMMPS (tests measure what that costs).
-  const Vec3* vp = p.vel.data();
-  const Vec3* wp = p.omega.data();
+  const Vec3* __restrict vp = p.vel.data();
+  const Vec3* __restrict wp = p.omega.data();
+  // Raw restrict pointers: the stores below cannot then alias the particle arrays, so the
+  // compiler keeps array bases and per-particle values in registers across the inner loop.
+  const Vec3* __restrict pos = p.pos.data();
+  const double* __restrict rad = p.radius.data();
+  const double* __restrict invMass = p.invMass.data();
+  const double* __restrict mass = p.mass.data();
+  const uint8_t* __restrict immobile = p.immobile.data();
+  Vec3* __restrict force = p.force.data();
+  Vec3* __restrict torque = p.torque.data();
 #pragma omp parallel num_threads(s.cfg.threads)
   {
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
-      const Vec3 ri = p.pos[i], vi = vp[i], wi = wp[i];
-      const double ai = p.radius[i], imi = p.invMass[i];
-      Vec3 F = p.immobile[i] ? Vec3{} : p.mass[i] * g;
+      const Vec3 ri = pos[i], vi = vp[i], wi = wp[i];
+      const double ai = rad[i], imi = invMass[i];
+      Vec3 F = immobile[i] ? Vec3{} : mass[i] * g;
       Vec3 T{};
-      for (int e = off[i]; e < off[i + 1]; ++e) {
+      const int eEnd = off[i + 1];
+      for (int e = off[i]; e < eEnd; ++e) {
         const int j = partner[e];
-        const Vec3 d = ri - p.pos[j];
+        const Vec3 d = ri - pos[j];
         const double r2 = norm2(d);
-        const double rs = ai + p.radius[j];
+        const double rs = ai + rad[j];
         if (r2 >= rs * rs) {
           if constexpr (PF) shear[e] = {};
           reacF[e] = {};
@@ -193,8 +203,8 @@ void Simulation::Impl::stepOnce(Impl& s) {
         const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
         Vec3 vrel = vi - vp[j];
         // The rotational part of the surface velocity is tangential: only friction sees it.
-        if constexpr (PF) vrel -= cross(ai * wi + p.radius[j] * wp[j], nrm);
-        const double meff = 1.0 / (imi + p.invMass[j]);
+        if constexpr (PF) vrel -= cross(ai * wi + rad[j] * wp[j], nrm);
+        const double meff = 1.0 / (imi + invMass[j]);
         Vec3 dummy{};
         const ContactResult c =
             contactForce<L, PF, true>(rs - r, nrm, vrel, meff, mu, lc, PF ? shear[e] : dummy);
@@ -205,8 +215,8 @@ void Simulation::Impl::stepOnce(Impl& s) {
           reacT[e] = c.nxFt;
         }
       }
-      p.force[i] = F;
-      if constexpr (Rot) p.torque[i] = T;
+      force[i] = F;
+      if constexpr (Rot) torque[i] = T;
     }
     const int32_t* roff = s.list.revOffsets.data();
     const int32_t* rent = s.list.revEntries.data();
