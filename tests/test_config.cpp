@@ -248,12 +248,12 @@ TEST(ConfigPresets, ValuesOfTheBrief) {
   const StudyConfig qu = presetConfig("upward-sweep", "quick");
   EXPECT_EQ(qu.packing.n, 3000);
   EXPECT_EQ(qu.packing.radius, 5);
-  EXPECT_EQ(qu.sweep.speeds, (std::vector<double>{0.1, 0.03}));
+  EXPECT_EQ(qu.sweep.speeds, (std::vector<double>{0.1, 0.05}));
   EXPECT_EQ(qu.sweep.move_distance, 2);
-  EXPECT_EQ(qu.sweep.snapshot_distances, (std::vector<double>{0.3, 1.0}));
-  EXPECT_EQ(qu.sweep.relax_max_time, 60);
+  EXPECT_EQ(qu.sweep.snapshot_distances, (std::vector<double>{0.3, 1.0, 1.6}));
+  EXPECT_EQ(qu.sweep.relax_max_time, 30);
   const StudyConfig qd = presetConfig("downward-sweep", "quick");
-  EXPECT_EQ(qd.sweep.speeds, (std::vector<double>{-0.03}));
+  EXPECT_EQ(qd.sweep.speeds, (std::vector<double>{-0.05}));
   EXPECT_EQ(qd.sweep.move_distance, 1);
   EXPECT_EQ(qd.sweep.snapshot_distances, (std::vector<double>{0.5}));
 

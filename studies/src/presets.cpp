@@ -21,19 +21,23 @@ struct PresetRow {
 };
 
 const PresetRow kPresets[] = {
-    {"quick", "N = 3000 in R = 5 d, two upward speeds or one downward; minutes on a laptop",
+    {"quick", "N = 3000 in R = 5 d; up: 0.1 and 0.05 d/tau over 2 d, down: -0.05 d/tau over 1 d; about ten minutes on 2 cores",
      [](StudyConfig& c) {
        c.packing.n = 3000;
        c.packing.radius = 5;
-       c.sweep.relax_max_time = 60;
+       // Sized so that `silodem` (pour once, both sweeps) takes about ten minutes on 2 cores;
+       // after a fast move the last 1e-8 of kinetic energy can take tens of tau to drain, so
+       // quick relaxations stop at 1e-7 mgd per grain (the packing still starts at 1e-8).
+       c.sweep.relax_threshold = 1e-7;
+       c.sweep.relax_max_time = 30;
      },
      [](SweepConfig& s) {
-       s.speeds = {0.1, 0.03};
+       s.speeds = {0.1, 0.05};
        s.move_distance = 2;
-       s.snapshot_distances = {0.3, 1.0};
+       s.snapshot_distances = {0.3, 1.0, 1.6};
      },
      [](SweepConfig& s) {
-       s.speeds = {-0.03};
+       s.speeds = {-0.05};
        s.move_distance = 1;
        s.snapshot_distances = {0.5};
      }},
