@@ -74,13 +74,7 @@ Simulation frictionalColumn(bool rebuildEveryStep, int threads) {
   c.cylinderRadius = 3;
   c.forceRebuildEveryStep = rebuildEveryStep;
   c.threads = threads;
-  Simulation sim(c);
-  std::mt19937_64 rng(11);
-  studies::BaseSpec b;
-  b.radius = 3;
-  studies::addRoughBase(sim, b, rng);
-  studies::addLatticeColumn(sim, 3, 3.0, 150, 1.1, rng);
-  return sim;
+  return studies::baseAndColumn(c, 150, 11);
 }
 
 }  // namespace

@@ -30,13 +30,8 @@ TEST(Statics, FrictionlessWallPutsWholeWeightOnBase) {
   SceneConfig c;
   c.cylinderRadius = 3;
   c.contact.mu_wall = 0;
-  Simulation sim(c);
-  std::mt19937_64 rng(3);
-  studies::BaseSpec b;
-  b.radius = 3;
-  const int nBase = studies::addRoughBase(sim, b, rng);
-  ASSERT_GT(nBase, 20);
-  studies::addLatticeColumn(sim, 3, 3.0, 250, 1.1, rng);
+  Simulation sim = studies::baseAndColumn(c, 250, 3);
+  ASSERT_GT(sim.particles().size(), 270u);  // the base is there
   ASSERT_TRUE(studies::settle(sim, 1e-8, 60.0));
   // A quiescent packing still rings faintly in its slow collective modes, which makes the
   // instantaneous load wobble by ~1 %; the time average over many periods is the static load.
@@ -49,12 +44,7 @@ TEST(Statics, FrictionlessWallPutsWholeWeightOnBase) {
 TEST(Statics, FrictionalWallCarriesPartOfTheWeight) {
   SceneConfig c;
   c.cylinderRadius = 3;
-  Simulation sim(c);
-  std::mt19937_64 rng(3);
-  studies::BaseSpec b;
-  b.radius = 3;
-  studies::addRoughBase(sim, b, rng);
-  studies::addLatticeColumn(sim, 3, 3.0, 250, 1.1, rng);
+  Simulation sim = studies::baseAndColumn(c, 250, 3);
   ASSERT_TRUE(studies::settle(sim, 1e-8, 60.0));
   const Observables o = averaged(sim);
   // Wall and base together still balance gravity exactly.

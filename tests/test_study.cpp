@@ -26,13 +26,7 @@ Simulation column(double muWall, int n, uint64_t seed) {
   SceneConfig c;
   c.cylinderRadius = 3;
   c.contact.mu_wall = muWall;
-  Simulation sim(c);
-  std::mt19937_64 rng(seed);
-  BaseSpec b;
-  b.radius = 3;
-  addRoughBase(sim, b, rng);
-  addLatticeColumn(sim, 3, 3.0, n, 1.1, rng);
-  return sim;
+  return baseAndColumn(c, n, seed);
 }
 
 fs::path tempDir(const std::string& name) {

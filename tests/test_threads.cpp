@@ -16,12 +16,7 @@ Simulation pour(int threads) {
   SceneConfig c;
   c.cylinderRadius = 4;
   c.threads = threads;
-  Simulation sim(c);
-  std::mt19937_64 rng(5);
-  studies::BaseSpec b;
-  b.radius = 4;
-  studies::addRoughBase(sim, b, rng);
-  studies::addLatticeColumn(sim, 4, 3.0, 400, 1.1, rng);
+  Simulation sim = studies::baseAndColumn(c, 400, 5);
   sim.setWallProgram(WallProgram({{0.5, 0.0}, {1.0, 0.05}}));
   return sim;
 }

@@ -67,6 +67,16 @@ double addLatticeColumn(Simulation& sim, double radius, double zBottom, int coun
   return top;
 }
 
+Simulation baseAndColumn(const SceneConfig& config, int count, uint64_t seed, double zBottom, double spacing) {
+  Simulation sim(config);
+  std::mt19937_64 rng(seed);
+  BaseSpec b;
+  b.radius = config.cylinderRadius;
+  addRoughBase(sim, b, rng);
+  addLatticeColumn(sim, config.cylinderRadius, zBottom, count, spacing, rng);
+  return sim;
+}
+
 double kineticEnergyPerParticle(const Simulation& sim) {
   const Observables o = sim.observe();
   if (o.mobileCount == 0) return 0;

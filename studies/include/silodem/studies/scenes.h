@@ -24,6 +24,11 @@ int addRoughBase(Simulation& sim, const BaseSpec& spec, std::mt19937_64& rng);
 double addLatticeColumn(Simulation& sim, double radius, double zBottom, int count, double spacing,
                         std::mt19937_64& rng, double diameter = 1);
 
+// A scene of `config` (its cylinder radius) with a rough base and `count` lattice grains from
+// zBottom up: the starting point of tests and the benchmark.
+Simulation baseAndColumn(const SceneConfig& config, int count, uint64_t seed, double zBottom = 3.0,
+                         double spacing = 1.1);
+
 // Kinetic energy per mobile particle (translational + rotational), mgd.
 double kineticEnergyPerParticle(const Simulation& sim);
 
