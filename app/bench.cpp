@@ -37,15 +37,16 @@ Packing buildPacking(int n, double radius, const std::string& variant, const std
   std::string path;
   if (!cacheDir.empty()) {
     std::filesystem::create_directories(cacheDir);
-    path = cacheDir + "/bench-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(radius)) + ".state";
+    path = cacheDir + "/bench-" + variant + "-" + std::to_string(n) + "-" + std::to_string(static_cast<int>(radius)) + ".state";
     if (std::filesystem::exists(path)) {
       nlohmann::json header;
       EngineState st = studies::loadStateFile(path, header);
       return {radius, std::move(st), benchConfig(radius, variant)};
     }
   }
-  // Always settled with friction, so every variant is timed on the same contacts.
-  SceneConfig c = benchConfig(radius, "paper");
+  // Each variant settles its own packing: a frictional one slumps once friction is removed,
+  // and would be timed on a tenth of the contacts.
+  SceneConfig c = benchConfig(radius, variant);
   c.threads = 2;
   Simulation sim(c);
   std::mt19937_64 rng(2024);

@@ -111,7 +111,7 @@ void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p,
     }
   };
 
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (int i = 0; i < n; ++i) {
     int cnt = 0;
     visit(i, [&](int) { ++cnt; });
@@ -122,7 +122,7 @@ void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p,
   partner.resize(total);
   if (keepShear) shear.assign(total, Vec3{});
 
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (int i = 0; i < n; ++i) {
     int e = offsets[i];
     visit(i, [&](int j) { partner[e++] = j; });

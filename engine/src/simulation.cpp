@@ -29,12 +29,14 @@ struct Simulation::Impl {
   std::vector<Vec3> reacF, reacT;            // per-entry reaction for the partner
   std::vector<Vec3> wallShear, floorShear;   // per-particle wall springs
   std::vector<double> wallFz, floorFz;       // per-particle wall force z, for observables
+  std::vector<double> threadMax;             // per-thread scratch of the step
   WallProgram program;
   double programStart = 0;
   double time = 0;
   int64_t steps = 0;
   bool listDirty = true;
   double maxOverlapAllowed = 0.1;
+  double maxSpeedAllowed = 50;
   LawConstants lc{};
   bool pairFriction = false, wallFriction = false;
 
@@ -132,6 +134,28 @@ inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3&
   }
 }
 
+namespace {
+
+template <class Body>
+inline void staticFor(int n, Body& body) {
+#pragma omp for schedule(static)
+  for (int i = 0; i < n; ++i) body(i);
+}
+
+// Runs each stage over all particles, in order, every stage finished before the next starts.
+// A single thread runs plain loops: an OpenMP team of one still costs microseconds a region.
+template <class... Stages>
+inline void parallelStages(int n, int threads, Stages&... stages) {
+  if (threads <= 1) {
+    (..., [&] { for (int i = 0; i < n; ++i) stages(i); }());
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  { (..., staticFor(n, stages)); }
+}
+
+}  // namespace
+
 // One velocity-Verlet step (the integration LAMMPS's fix nve/sphere does):
 //   1. half kick + drift, tracking the largest displacement since the last list build;
 //   2. rebuild the neighbour list if that exceeds half the skin;
@@ -145,15 +169,21 @@ void Simulation::Impl::stepOnce(Impl& s) {
   ParticleArrays& p = s.p;
   const int n = static_cast<int>(p.size());
   const double dt = s.cfg.dt, half = 0.5 * dt;
-  double maxDisp2 = 0;
-#pragma omp parallel for schedule(static) num_threads(s.cfg.threads) reduction(max : maxDisp2)
-  for (int i = 0; i < n; ++i) {
-    if (p.immobile[i]) continue;
+  // Largest squared displacement since the list build, one slot per thread (padded apart).
+  constexpr int kPad = 8;
+  double* threadMax = s.threadMax.data();
+  for (int t = 0; t < s.cfg.threads; ++t) threadMax[t * kPad] = 0;
+  auto drift = [&](int i) {
+    if (p.immobile[i]) return;
     p.vel[i] += (half * p.invMass[i]) * p.force[i];
     p.pos[i] += dt * p.vel[i];
     if constexpr (Rot) p.omega[i] += (half * p.invInertia[i]) * p.torque[i];
-    maxDisp2 = std::max(maxDisp2, norm2(p.pos[i] - s.list.buildPos[i]));
-  }
+    double& m = threadMax[omp_get_thread_num() * kPad];
+    m = std::max(m, norm2(p.pos[i] - s.list.buildPos[i]));
+  };
+  parallelStages(n, s.cfg.threads, drift);
+  double maxDisp2 = 0;
+  for (int t = 0; t < s.cfg.threads; ++t) maxDisp2 = std::max(maxDisp2, threadMax[t * kPad]);
   s.time += dt;
   ++s.steps;
   const double halfSkin = 0.5 * s.cfg.skin;
@@ -179,10 +209,7 @@ void Simulation::Impl::stepOnce(Impl& s) {
   const uint8_t* __restrict immobile = p.immobile.data();
   Vec3* __restrict force = p.force.data();
   Vec3* __restrict torque = p.torque.data();
-#pragma omp parallel num_threads(s.cfg.threads)
-  {
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
+  auto pairs = [&](int i) {
       const Vec3 ri = pos[i], vi = vp[i], wi = wp[i];
       const double ai = rad[i], imi = invMass[i];
       Vec3 F = immobile[i] ? Vec3{} : mass[i] * g;
@@ -217,11 +244,10 @@ void Simulation::Impl::stepOnce(Impl& s) {
       }
       force[i] = F;
       if constexpr (Rot) torque[i] = T;
-    }
+  };
     const int32_t* roff = s.list.revOffsets.data();
     const int32_t* rent = s.list.revEntries.data();
-#pragma omp for schedule(static)
-    for (int k = 0; k < n; ++k) {
+  auto gather = [&](int k) {
       Vec3 F = p.force[k], T{};
       if constexpr (Rot) T = p.torque[k];
       const double ak = p.radius[k];
@@ -237,8 +263,9 @@ void Simulation::Impl::stepOnce(Impl& s) {
       }
       p.force[k] = F;
       if constexpr (Rot) p.torque[k] = T;
-    }
-  }
+  };
+  // Every pair sum and reaction must exist before any particle gathers: two stages.
+  parallelStages(n, s.cfg.threads, pairs, gather);
 }
 
 double Simulation::Impl::maxOverlap() const {
@@ -267,6 +294,13 @@ bool Simulation::Impl::check(NumericalError* err) const {
                        steps, p.id[i], sum, 0};
       return false;
     }
+    // Energy blowing up shows first as a grain far faster than anything gravity, the pour or
+    // the wall can give it (a few d/tau here).
+    const double v2 = norm2(v);
+    if (v2 > maxSpeedAllowed * maxSpeedAllowed) {
+      if (err) *err = {"speed (d/tau)", steps, p.id[i], std::sqrt(v2), maxSpeedAllowed};
+      return false;
+    }
   }
   // Locate the worst overlap only when the bound is broken: the scan above is the cheap part.
   const double m = maxOverlap();
@@ -288,6 +322,7 @@ Simulation::Simulation(const SceneConfig& config) : impl_(std::make_unique<Impl>
   if (config.skin < 0) throw std::invalid_argument("SceneConfig.skin must be >= 0");
   if (config.threads < 1) throw std::invalid_argument("SceneConfig.threads must be >= 1");
   impl_->cfg = config;
+  impl_->threadMax.assign(8 * config.threads, 0.0);
   impl_->configure();
 }
 Simulation::~Simulation() = default;
@@ -338,9 +373,11 @@ int64_t Simulation::stepCount() const { return impl_->steps; }
 int64_t Simulation::rebuildCount() const { return impl_->list.builds; }
 int64_t Simulation::neighborEntries() const { return static_cast<int64_t>(impl_->list.entries()); }
 void Simulation::setMaxOverlapAllowed(double d) { impl_->maxOverlapAllowed = d; }
+void Simulation::setMaxSpeedAllowed(double v) { impl_->maxSpeedAllowed = v; }
 void Simulation::setThreads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   impl_->cfg.threads = threads;
+  impl_->threadMax.assign(8 * threads, 0.0);
 }
 
 Observables Simulation::observe() const {

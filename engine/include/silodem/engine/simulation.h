@@ -91,7 +91,8 @@ class Simulation {
   void setWallProgram(const WallProgram& program);
 
   // Advances n steps. Returns false and fills `error` (if given) as soon as a state goes
-  // numerically wrong: NaN/inf, or an overlap above maxOverlapAllowed (d).
+  // numerically wrong: NaN/inf, an overlap above maxOverlapAllowed (d, default 0.1) or a grain
+  // faster than maxSpeedAllowed (d/tau, default 50). Checked every 200 steps and at the end.
   bool step(int64_t n, NumericalError* error = nullptr);
 
   const ParticleArrays& particles() const;
@@ -105,7 +106,8 @@ class Simulation {
   double elasticEnergy() const;        // sum of spring energies in contacts, mgd
   double potentialEnergy() const;      // gravitational, relative to z = 0, mgd
 
-  void setMaxOverlapAllowed(double d) ;
+  void setMaxOverlapAllowed(double d);
+  void setMaxSpeedAllowed(double v);
   void setThreads(int threads);
 
   EngineState saveState() const;
