@@ -10,7 +10,7 @@ build_dir=${SILODEM_BUILD_DIR:-build}
 jobs=${SILODEM_JOBS:-$(nproc)}
 
 packages=(cmake g++ make pkg-config libvtk9-dev libosmesa6-dev libeigen3-dev libcli11-dev
-          nlohmann-json3-dev libgtest-dev lammps)
+          nlohmann-json3-dev libgtest-dev lammps clang)
 
 deps() {
   local missing=()

@@ -1,15 +1,19 @@
 #include "commands.h"
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include <unistd.h>
 
 #include "progress_printer.h"
+#include "silodem/studies/atomic_file.h"
+#include "silodem/studies/checkpoint.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/study.h"
@@ -22,6 +26,8 @@ namespace silodem::app {
 namespace fs = std::filesystem;
 
 namespace {
+
+volatile std::sig_atomic_t gStopSignal = 0;
 
 std::string timestamp() {
   const std::time_t t = std::time(nullptr);
@@ -48,10 +54,59 @@ void checkWritable(const std::string& dir) {
   if (fs::exists(dir) && fs::exists(fs::path(dir) / "result.json"))
     throw studies::ConfigError("--out", "\"" + dir + "\"", "a folder without an earlier result.json",
                                "it already holds a result; use `silodem resume` or another folder");
+  if (fs::exists(fs::path(dir) / studies::kCheckpointFileName))
+    throw studies::ConfigError("--out", "\"" + dir + "\"", "a folder without an interrupted run",
+                               std::string("it holds ") + studies::kCheckpointFileName +
+                                   "; continue it with `silodem resume " + dir + "` or use another folder");
 }
 
 studies::Provenance provenance() {
   return {SILODEM_VERSION, SILODEM_GIT, SILODEM_BUILD_TYPE};
+}
+
+// Runs one study session (fresh or resumed) and turns its outcome into an exit code.
+int finishStudy(const std::function<void(studies::StudyOptions&)>& run, studies::StudyOptions so,
+                const std::string& what, bool render, bool quiet) {
+  ProgressPrinter printer(quiet);
+  so.control.progress = [&](const studies::Progress& p) { printer(p); };
+  so.control.stopRequested = [] { return gStopSignal != 0; };
+  so.provenance = provenance();
+  so.appData = {{"render", render}};
+  const std::string outDir = so.outDir;
+  try {
+    run(so);
+  } catch (const studies::StopRequested& e) {
+    printer.finishLine();
+    const int sig = gStopSignal ? static_cast<int>(gStopSignal) : SIGTERM;
+    std::fprintf(stderr, "silodem: stopped by %s; %s\nsilodem: continue with: silodem resume %s\n",
+                 sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal", e.what(), outDir.c_str());
+    return 128 + sig;
+  } catch (const studies::NumericalFailure& e) {
+    printer.finishLine();
+    std::fprintf(stderr, "silodem: stopped, the run went numerically wrong: %s\n", e.what());
+    return kExitNumerical;
+  } catch (const studies::StateFileError& e) {
+    printer.finishLine();
+    std::fprintf(stderr, "silodem: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const studies::ConfigError& e) {
+    printer.finishLine();
+    std::fprintf(stderr, "silodem: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    printer.finishLine();
+    std::fprintf(stderr, "silodem: %s failed: %s\n", what.c_str(), e.what());
+    return kExitFailed;
+  }
+  printer.finishLine();
+  int rcode = kExitOk;
+  if (render) rcode = renderCommand(outDir, quiet);
+  std::printf("results: %s/result.json\n", outDir.c_str());
+  if (render && rcode == kExitOk) {
+    std::printf("figures: %s/figures/\n", outDir.c_str());
+    std::printf("report:  %s/report.html\n", outDir.c_str());
+  }
+  return rcode;
 }
 
 }  // namespace
@@ -75,6 +130,12 @@ int renderCommand(const std::string& dir, bool quiet) {
 #endif
 }
 
+void requestStop(int signo) {
+  if (gStopSignal == 0) gStopSignal = signo;
+}
+
+int stopSignal() { return static_cast<int>(gStopSignal); }
+
 int runCommand(const RunOptions& o) {
   studies::ResolvedConfig rc;
   std::string outDir;
@@ -87,38 +148,64 @@ int runCommand(const RunOptions& o) {
   } catch (const studies::ConfigError& e) {
     std::fprintf(stderr, "silodem: %s\n", e.what());
     return kExitBadInput;
+  } catch (const nlohmann::json::exception& e) {
+    // Text that JSON cannot hold (bytes that are not UTF-8) in the study name or a --set.
+    std::fprintf(stderr, "silodem: config error: the study name, --config or --set holds text that is not UTF-8: %s\n",
+                 e.what());
+    return kExitBadInput;
   }
-  ProgressPrinter printer(o.quiet);
   studies::StudyOptions so;
   so.outDir = outDir;
   so.packingCache = (fs::absolute(outDir).parent_path() / "packings").string();
-  so.provenance = provenance();
-  so.control.progress = [&](const studies::Progress& p) { printer(p); };
   so.control.progressInterval = rc.config.progress_interval;
-  try {
-    studies::runStudy(rc.config, rc.json, so);
-  } catch (const studies::NumericalFailure& e) {
-    printer.finishLine();
-    std::fprintf(stderr, "silodem: stopped, the run went numerically wrong: %s\n", e.what());
-    return kExitNumerical;
-  } catch (const studies::StateFileError& e) {
-    printer.finishLine();
-    std::fprintf(stderr, "silodem: %s\n", e.what());
+  return finishStudy([&](studies::StudyOptions& opt) { studies::runStudy(rc.config, rc.json, opt); }, so,
+                     o.study, o.render, o.quiet);
+}
+
+int resumeCommand(const ResumeOptions& o) {
+  const std::string path = studies::checkpointPath(o.dir);
+  if (!fs::is_directory(o.dir)) {
+    std::fprintf(stderr, "silodem: resume: %s: no such run folder\n", o.dir.c_str());
     return kExitBadInput;
-  } catch (const std::exception& e) {
-    printer.finishLine();
-    std::fprintf(stderr, "silodem: %s failed: %s\n", o.study.c_str(), e.what());
-    return kExitFailed;
   }
-  printer.finishLine();
-  int rcode = kExitOk;
-  if (o.render) rcode = renderCommand(outDir, o.quiet);
-  std::printf("results: %s/result.json\n", outDir.c_str());
-  if (o.render && rcode == kExitOk) {
-    std::printf("figures: %s/figures/\n", outDir.c_str());
-    std::printf("report:  %s/report.html\n", outDir.c_str());
+  if (!fs::exists(path)) {
+    std::string why = "no checkpoint to resume from";
+    try {
+      const nlohmann::json r = nlohmann::json::parse(studies::readFile(o.dir + "/result.json"));
+      if (r.value("complete", false)) why += " (" + o.dir + "/result.json says the run is complete)";
+    } catch (const std::exception&) {
+    }
+    std::fprintf(stderr, "silodem: resume: %s: %s\n", path.c_str(), why.c_str());
+    return kExitBadInput;
   }
-  return rcode;
+  studies::CheckpointData cp;
+  studies::ResolvedConfig rc;
+  try {
+    cp = studies::loadCheckpointFile(path);
+    rc = studies::checkpointConfig(cp, path);
+  } catch (const studies::StateFileError& e) {
+    std::fprintf(stderr, "silodem: resume: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const studies::ConfigError& e) {
+    std::fprintf(stderr, "silodem: resume: %s: the checkpoint's config is refused: %s\n", path.c_str(), e.what());
+    return kExitBadInput;
+  }
+  if (::access(o.dir.c_str(), W_OK) != 0) {
+    std::fprintf(stderr, "silodem: resume: %s: cannot write in the run folder: %s\n", o.dir.c_str(),
+                 std::strerror(errno));
+    return kExitBadInput;
+  }
+  const nlohmann::json app = cp.header["study"].value("app", nlohmann::json::object());
+  const bool render = !o.noRender && app.is_object() && app.contains("render") && app["render"] == true;
+  if (!o.quiet)
+    std::fprintf(stderr, "silodem: resuming %s (preset %s) in %s from its checkpoint (phase %s)\n",
+                 rc.config.study.c_str(), rc.config.preset.c_str(), o.dir.c_str(),
+                 cp.header["phase"]["tag"].get<std::string>().c_str());
+  studies::StudyOptions so;
+  so.outDir = o.dir;
+  so.control.progressInterval = rc.config.progress_interval;
+  return finishStudy([&](studies::StudyOptions& opt) { studies::resumeStudy(cp, opt); }, so, rc.config.study,
+                     render, o.quiet);
 }
 
 int defaultCommand(bool quiet) {
@@ -128,7 +215,7 @@ int defaultCommand(bool quiet) {
     o.quiet = quiet;
     if (!quiet) std::fprintf(stderr, "silodem: running %s (preset quick)\n", study);
     const int rc = runCommand(o);
-    if (rc != kExitOk) return rc;
+    if (rc != kExitOk || gStopSignal) return rc;
   }
   return kExitOk;
 }
@@ -148,6 +235,9 @@ int showCommand(const std::string& study, const std::string& preset) {
     return kExitOk;
   } catch (const studies::ConfigError& e) {
     std::fprintf(stderr, "silodem: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const nlohmann::json::exception& e) {
+    std::fprintf(stderr, "silodem: config error: the study or preset name is not UTF-8 text: %s\n", e.what());
     return kExitBadInput;
   }
 }

@@ -1,6 +1,9 @@
 #pragma once
 // The subcommands of silodem, each a plain function returning the process exit code:
-// 0 success, 1 a study that failed as configured, 2 bad input, 3 numerical failure.
+// 0 success, 1 a study that failed as configured, 2 bad input (config, output folder, packing
+// or checkpoint file), 3 numerical failure (the last good checkpoint is kept), and 128 + the
+// signal number (130 SIGINT, 143 SIGTERM) when a signal stopped a run after writing its
+// checkpoint: `silodem resume DIR` continues it.
 #include <string>
 #include <vector>
 
@@ -16,10 +19,23 @@ struct RunOptions {
   bool quiet = false;
 };
 
+struct ResumeOptions {
+  std::string dir;
+  bool noRender = false;  // skip figures even if the run was started with them
+  bool quiet = false;
+};
+
 int runCommand(const RunOptions& options);
+int resumeCommand(const ResumeOptions& options);
 int defaultCommand(bool quiet);  // the quick upward and downward sweeps
 int listCommand();
 int showCommand(const std::string& study, const std::string& preset);
 int renderCommand(const std::string& dir, bool quiet);
+
+// Stop requests: the SIGINT/SIGTERM handler (main.cpp) calls requestStop(signo), which is
+// async-signal-safe; running studies poll stopSignal() between chunks of steps, write a
+// checkpoint and stop.
+void requestStop(int signo);
+int stopSignal();  // 0: none yet
 
 }  // namespace silodem::app

@@ -1,8 +1,33 @@
 // silodem: the command-line front end. Parses arguments, then hands typed options on.
+#include <csignal>
+
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include "bench.h"
 #include "commands.h"
+
+namespace {
+
+// First SIGINT/SIGTERM: ask the running study to checkpoint and stop (it polls between chunks
+// of a few hundred steps). SA_RESETHAND restores the default action, so a second one kills.
+void onStopSignal(int signo) {
+  silodem::app::requestStop(signo);
+  const char msg[] = "\nsilodem: stopping after the next checkpoint (signal again to abort at once)\n";
+  const ssize_t ignored = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+  (void)ignored;
+}
+
+void installStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace silodem::app;
@@ -22,6 +47,12 @@ int main(int argc, char** argv) {
   runCmd->add_option("--out,-o", run.outDir, "output folder (default ./silodem-out/<study>-<time>)");
   runCmd->add_flag("--no-render", "skip figures and report");
   runCmd->add_flag("--quiet,-q", run.quiet, "no progress output");
+
+  ResumeOptions resume;
+  CLI::App* resumeCmd = app.add_subcommand("resume", "continue an interrupted run from its last checkpoint");
+  resumeCmd->add_option("dir", resume.dir, "the run folder (holding checkpoint.state)")->required();
+  resumeCmd->add_flag("--no-render", resume.noRender, "skip figures and report");
+  resumeCmd->add_flag("--quiet,-q", resume.quiet, "no progress output");
 
   std::string showStudy, showPreset = "quick";
   CLI::App* showCmd = app.add_subcommand("show", "print a study's resolved config as JSON");
@@ -54,11 +85,18 @@ int main(int argc, char** argv) {
   if (*runCmd) {
     run.render = runCmd->count("--no-render") == 0;
     run.quiet = run.quiet || quiet;
+    installStopHandlers();
     return runCommand(run);
+  }
+  if (*resumeCmd) {
+    resume.quiet = resume.quiet || quiet;
+    installStopHandlers();
+    return resumeCommand(resume);
   }
   if (*showCmd) return showCommand(showStudy, showPreset);
   if (*listCmd) return listCommand();
   if (*renderCmd) return renderCommand(renderDir, quiet);
   if (*b) return runBench(bench);
+  installStopHandlers();
   return defaultCommand(quiet);
 }

@@ -4,11 +4,14 @@ add_library(silodem_studies
   src/measurements.cpp
   src/atomic_file.cpp
   src/state_file.cpp
+  src/checkpoint.cpp
   src/json_units.cpp
   src/snapshot.cpp
   src/pour.cpp
   src/wall_run.cpp
   src/study.cpp
+  src/scene_checks.cpp
+  src/tradeoff.cpp
 )
 foreach(f config_io presets)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${f}.cpp)

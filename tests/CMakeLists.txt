@@ -15,8 +15,13 @@ silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp te
 silodem_test(test_fits test_fits.cpp)
 silodem_test(test_measurements test_measurements.cpp)
 silodem_test(test_config test_config.cpp)
+silodem_test(test_stability test_stability.cpp)
 silodem_test(test_study test_study.cpp)
 target_compile_definitions(test_study PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Runs the silodem binary from outside (exit codes, checkpoints, resume).
+silodem_test(test_cli test_cli.cpp)
+target_compile_definitions(test_cli PRIVATE SILODEM_BIN="$<TARGET_FILE:silodem>")
+add_dependencies(test_cli silodem)
 if(SILODEM_RENDER)
   add_subdirectory(render)
 endif()

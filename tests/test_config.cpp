@@ -471,7 +471,7 @@ TEST(ConfigOverrides, SetsTakeEffect) {
   EXPECT_EQ(r.json["sweep"]["speeds"], json::parse("[0.2]"));
   // Untouched fields keep the preset's values.
   EXPECT_EQ(r.config.packing.radius, 5);
-  EXPECT_EQ(r.config.sweep.snapshot_distances, (std::vector<double>{0.3, 1.0}));
+  EXPECT_EQ(r.config.sweep.snapshot_distances, (std::vector<double>{0.3, 1.0, 1.6}));
 }
 
 TEST(ConfigOverrides, LaterSetsWinAndObjectsMerge) {

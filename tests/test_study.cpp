@@ -79,20 +79,20 @@ TEST(StressAtRest, FrictionlessWallGivesWeightPerAreaAtTheBase) {
   const SnapshotView v = makeSnapshotView(sim.particles(), contacts, sim.config());
   const double top = baseTop(v);
   const Height h = pileHeight(v);
+  // In a silo this narrow (28 grains a layer) the virial stress of one slab scatters from one
+  // packing to another: +-10 % for 1 d slabs next to the layered rough base, +-3 % for 3 d
+  // slabs, ~1 % for 6 d (measured over two seeds). The slab starts 1 d above the base top,
+  // clear of the base grains, whose halves of the contact virial belong to no slab.
   StressProfileOptions o;
-  o.slabThickness = 1;
-  const StressProfile sp = stressProfile(v, top, h.z0, o);
-  ASSERT_GT(sp.z.size(), 5u);
-  // With no wall friction a slab carries the weight of every grain above its mid-plane,
-  // spread over the cross-section.
-  // The first slab reaches into the rough base, whose grains' halves of the contact virial
-  // belong to no slab (it reads ~7 % low); the slabs above it are bulk.
-  for (int k = 1; k <= 3; ++k) {
-    double above = 0;
-    for (size_t i = 0; i < sim.particles().size(); ++i)
-      if (!sim.particles().immobile[i] && sim.particles().pos[i].z > sp.z[k]) above += sim.particles().mass[i];
-    EXPECT_NEAR(sp.sigmaZZ[k] / (above / (M_PI * 9.0)), 1.0, 0.02) << "slab at z = " << sp.z[k];
-  }
+  o.slabThickness = 6;
+  const StressProfile sp = stressProfile(v, top + 1.0, h.z0, o);
+  ASSERT_GT(sp.z.size(), 2u);
+  // With no wall friction a slab carries the weight of every grain above it, spread over the
+  // cross-section; the slab average is the value at its mid-plane (the load is linear in z).
+  double above = 0;
+  for (size_t i = 0; i < sim.particles().size(); ++i)
+    if (!sim.particles().immobile[i] && sim.particles().pos[i].z > sp.z[0]) above += sim.particles().mass[i];
+  EXPECT_NEAR(sp.sigmaZZ[0] / (above / (M_PI * 9.0)), 1.0, 0.02);
   EXPECT_NEAR(apparentMass(v).value, 1.0, 0.02);
 }
 

@@ -21,7 +21,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Long values (a whole object under a misspelt key) would drown the message.
 std::string valueText(const json& v) {
-  std::string s = v.dump();
+  std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return s.size() <= 120 ? s : s.substr(0, 117) + "...";
 }
 
@@ -31,7 +31,7 @@ std::string valueText(double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
   if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  return json(v).dump();
+  return json(v).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string num(double v) {
@@ -488,7 +488,7 @@ void validate(const StudyConfig& c) {
     names.push_back(s.name);
     if (s.name == c.study) study = &s;
   }
-  if (!study) throw ConfigError("study", json(c.study).dump(), "one of " + join(names));
+  if (!study) throw ConfigError("study", json(c.study).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "one of " + join(names));
   names.clear();
   bool presetKnown = false;
   for (const PresetInfo& p : study->presets) {
@@ -496,7 +496,7 @@ void validate(const StudyConfig& c) {
     presetKnown = presetKnown || p.name == c.preset;
   }
   if (!presetKnown) {
-    throw ConfigError("preset", json(c.preset).dump(), "one of " + join(names),
+    throw ConfigError("preset", json(c.preset).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "one of " + join(names),
                       "unknown preset of " + c.study);
   }
   intWithin("threads", c.threads, 1, 256);
@@ -521,15 +521,15 @@ void mergeInto(json& base, const json& overlay) {
 json loadConfigFile(const std::string& path) {
   const std::string allowed = "a readable file holding a JSON object";
   std::ifstream in(path);
-  if (!in) throw ConfigError("--config", json(path).dump(), allowed, "cannot open the file");
+  if (!in) throw ConfigError("--config", json(path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), allowed, "cannot open the file");
   json j;
   try {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
-    throw ConfigError("--config", json(path).dump(), allowed, e.what());
+    throw ConfigError("--config", json(path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), allowed, e.what());
   }
   if (!j.is_object()) {
-    throw ConfigError("--config", json(path).dump(), allowed,
+    throw ConfigError("--config", json(path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), allowed,
                       std::string("the file holds a JSON ") + j.type_name());
   }
   return j;
@@ -545,11 +545,11 @@ void applySet(json& cfg, const std::string& assignment) {
   const std::string form = "of the form key.path=value, e.g. packing.n=500";
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos) {
-    throw ConfigError("--set", json(assignment).dump(), form, "missing '='");
+    throw ConfigError("--set", json(assignment).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), form, "missing '='");
   }
   const std::string path = trim(assignment.substr(0, eq));
   const std::string text = trim(assignment.substr(eq + 1));
-  if (path.empty()) throw ConfigError("--set", json(assignment).dump(), form, "empty key");
+  if (path.empty()) throw ConfigError("--set", json(assignment).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), form, "empty key");
   json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) value = text;  // not JSON: a bare word such as hertz
 
@@ -591,11 +591,11 @@ ResolvedConfig resolveConfig(const std::string& study, const std::string& preset
   // result's config can be fed back in) but not change them behind the preset's back.
   auto requireSame = [&](const char* where) {
     if (j.at("study") != study) {
-      throw ConfigError("study", valueText(j.at("study")), json(study).dump(),
+      throw ConfigError("study", valueText(j.at("study")), json(study).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                         std::string(where) + " names another study than the command line");
     }
     if (j.at("preset") != preset) {
-      throw ConfigError("preset", valueText(j.at("preset")), json(preset).dump(),
+      throw ConfigError("preset", valueText(j.at("preset")), json(preset).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                         std::string(where) + " names another preset than the command line");
     }
   };

@@ -130,12 +130,12 @@ StudyConfig presetConfig(const std::string& study, const std::string& preset) {
   const auto* s = std::find_if(std::begin(kStudies), std::end(kStudies),
                                [&](const StudyRow& r) { return study == r.name; });
   if (s == std::end(kStudies))
-    throw ConfigError("study", nlohmann::json(study).dump(), namesOf(kStudies),
+    throw ConfigError("study", nlohmann::json(study).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), namesOf(kStudies),
                       "unknown study");
   const auto* p = std::find_if(std::begin(kPresets), std::end(kPresets),
                                [&](const PresetRow& r) { return preset == r.name; });
   if (p == std::end(kPresets))
-    throw ConfigError("preset", nlohmann::json(preset).dump(), namesOf(kPresets),
+    throw ConfigError("preset", nlohmann::json(preset).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), namesOf(kPresets),
                       "unknown preset of " + study);
 
   StudyConfig c;

@@ -1,9 +1,15 @@
 #include "silodem/studies/study.h"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <memory>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/json_units.h"
@@ -41,21 +47,35 @@ std::string hashHex(const std::string& s) {
 
 }  // namespace
 
+std::string packingFile(const nlohmann::json& cfgJson, const std::string& cacheDir) {
+  return cacheDir + "/packing-" + hashHex(packingKey(cfgJson).dump()) + ".state";
+}
+
+nlohmann::json checkPackingFile(const std::string& path, const nlohmann::json& cfgJson) {
+  if (!fs::exists(path)) return nullptr;
+  nlohmann::json header;
+  loadStateFile(path, header);  // throws StateFileError if damaged
+  if (!header.is_object() || !header.contains("kind") || header["kind"] != "packing")
+    throw StateFileError(path + ": not a packing file (its header says kind " +
+                         (header.is_object() && header.contains("kind") ? header["kind"].dump() : "?") +
+                         "); remove it");
+  if (!header.contains("config") || header["config"] != packingKey(cfgJson))
+    throw StateFileError(path + ": packing file was made by a different config (hash collision?); remove it");
+  return header;
+}
+
 std::string ensurePacking(const StudyConfig& cfg, const nlohmann::json& cfgJson, const std::string& cacheDir,
-                          const RunControl& control, nlohmann::json* pourInfo) {
+                          const RunControl& control, nlohmann::json* pourInfo, Checkpointer* cp,
+                          const PhaseResume* resume) {
   const nlohmann::json key = packingKey(cfgJson);
   fs::create_directories(cacheDir);
-  const std::string path = cacheDir + "/packing-" + hashHex(key.dump()) + ".state";
-  if (fs::exists(path)) {
-    nlohmann::json header;
-    loadStateFile(path, header);  // throws StateFileError if damaged
-    if (header.value("config", nlohmann::json()) == key) {
-      if (pourInfo) *pourInfo = header.value("pour", nlohmann::json::object());
-      return path;
-    }
-    throw StateFileError(path + ": packing file was made by a different config (hash collision?); remove it");
+  const std::string path = packingFile(cfgJson, cacheDir);
+  const nlohmann::json header = checkPackingFile(path, cfgJson);
+  if (!header.is_null()) {
+    if (pourInfo) *pourInfo = header.value("pour", nlohmann::json::object());
+    return path;
   }
-  const PourResult r = pourPacking(cfg, control);
+  const PourResult r = pourPacking(cfg, control, cp, resume);
   nlohmann::json pour = {{"base_grains", r.baseGrains},
                          {"pour_time", quantity(r.pourTime, "tau")},
                          {"settle_time", quantity(r.settleTime, "tau")},
@@ -67,71 +87,235 @@ std::string ensurePacking(const StudyConfig& cfg, const nlohmann::json& cfgJson,
   return path;
 }
 
-nlohmann::json runStudy(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt) {
+std::string checkpointPath(const std::string& outDir) { return outDir + "/" + kCheckpointFileName; }
+
+ResolvedConfig checkpointConfig(const CheckpointData& cp, const std::string& source) {
+  const nlohmann::json& st = cp.header.at("study");
+  if (!st.contains("config") || !st["config"].is_object())
+    throw StateFileError(source + ": not a valid silodem checkpoint: it holds no config");
+  ResolvedConfig rc;
+  rc.config = fromJson(st["config"]);
+  validate(rc.config);
+  rc.json = toJson(rc.config);
+  if (rc.json != st["config"])
+    throw StateFileError(source + ": the checkpoint's config reads differently in this build (written by another "
+                         "version?); it cannot be resumed bit-identically");
+  return rc;
+}
+
+namespace {
+
+// One session at a time in a run folder: an advisory lock on the folder itself, which the
+// kernel drops however the process ends (SIGKILL included), so it never goes stale.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir) {
+    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ >= 0 && ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      fd_ = -1;
+      if (e == EWOULDBLOCK)
+        throw StateFileError(dir + ": another silodem process is running in this folder; wait for it or stop it first");
+    }
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// Resumed files may have been half-written when the run was killed: their temp files go.
+void removeTempFiles(const std::string& dir) {
+  std::error_code ec;
+  for (const fs::path& d : {fs::path(dir), fs::path(dir) / "snapshots"}) {
+    if (!fs::is_directory(d, ec)) continue;
+    for (const fs::directory_entry& e : fs::directory_iterator(d, ec))
+      if (e.is_regular_file(ec) && e.path().filename().string().find(".tmp.") != std::string::npos)
+        fs::remove(e.path(), ec);
+  }
+}
+
+// One session of a study: fresh (`from` null) or continuing a checkpoint.
+nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt,
+                       const CheckpointData* from) {
   const auto wall0 = std::chrono::steady_clock::now();
-  fs::create_directories(opt.outDir + "/snapshots");
+  const std::string cache = opt.packingCache.empty() ? opt.outDir : opt.packingCache;
+  const std::string packingPath = packingFile(cfgJson, cache);
+  const std::string cpPath = checkpointPath(opt.outDir);
+
+  // The study's position: stage "packing" until the packing is in the result, then "runs"
+  // with the index of the next wall run.
   nlohmann::json result;
-  result["schema_version"] = 1;
-  result["study"] = cfg.study;
-  result["preset"] = cfg.preset;
-  result["config"] = cfgJson;
-  result["complete"] = false;
-  nlohmann::json& prov = result["provenance"];
-  prov = {{"version", opt.provenance.version}, {"commit", opt.provenance.commit},
-          {"build_type", opt.provenance.buildType}, {"threads", cfg.threads}, {"start_time", isoNow()}};
+  std::string stage = "packing";
+  size_t nextRun = 0;
   int64_t particleSteps = 0;
+  double wallBefore = 0;
+  int resumes = 0;
+  PhaseResume phase;
+  std::string resumeTag = "start";
+  std::unique_ptr<FolderLock> lock;
+  if (!from) {
+    // A damaged cached packing is bad input: refuse it before anything is written.
+    checkPackingFile(packingPath, cfgJson);
+    fs::create_directories(opt.outDir + "/snapshots");
+    lock = std::make_unique<FolderLock>(opt.outDir);
+    result["schema_version"] = 1;
+    result["study"] = cfg.study;
+    result["preset"] = cfg.preset;
+    result["config"] = cfgJson;
+    result["complete"] = false;
+    result["provenance"] = {{"version", opt.provenance.version}, {"commit", opt.provenance.commit},
+                            {"build_type", opt.provenance.buildType}, {"threads", cfg.threads},
+                            {"start_time", isoNow()}};
+  } else {
+    try {
+      const nlohmann::json& st = from->header.at("study");
+      result = st.at("result");
+      stage = st.at("stage").get<std::string>();
+      nextRun = st.at("next_run").get<size_t>();
+      particleSteps = st.at("particle_steps").get<int64_t>();
+      wallBefore = readExactNumber(st.at("wall_seconds"));
+      resumes = st.at("resumes").get<int>() + 1;
+      resumeTag = from->header.at("phase").at("tag").get<std::string>();
+    } catch (const nlohmann::json::exception& e) {
+      throw StateFileError(cpPath + ": not a valid silodem checkpoint: the study progress is incomplete: " + e.what());
+    }
+    if ((stage != "packing" && stage != "runs") || !result.is_object() || result.value("config", nlohmann::json()) != cfgJson ||
+        nextRun > cfg.sweep.speeds.size() || (stage == "runs" && (!result.contains("runs") || result["runs"].size() != nextRun)))
+      throw StateFileError(cpPath + ": not a valid silodem checkpoint: its study progress does not match its config");
+    phase = {cpPath, from->header["phase"], from->state, from->kept};
+    lock = std::make_unique<FolderLock>(opt.outDir);
+    removeTempFiles(opt.outDir);
+    fs::create_directories(opt.outDir + "/snapshots");
+  }
+  nlohmann::json& prov = result["provenance"];
+  auto sessionSeconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
   auto finishProvenance = [&] {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double s = wallBefore + sessionSeconds();
     prov["end_time"] = isoNow();
     prov["wall_seconds"] = quantity(s, "s");
     prov["particle_steps"] = particleSteps;
     prov["particle_steps_per_second"] = quantity(s > 0 ? particleSteps / s : 0.0, "1/s");
+    prov["resumes"] = resumes;
   };
   auto write = [&] { writeFileAtomic(opt.outDir + "/result.json", result.dump(1) + "\n"); };
 
-  nlohmann::json pourInfo;
-  const std::string cache = opt.packingCache.empty() ? opt.outDir : opt.packingCache;
-  const std::string packingPath = ensurePacking(cfg, cfgJson, cache, opt.control, &pourInfo);
-  nlohmann::json header;
-  const EngineState packing = loadStateFile(packingPath, header);
-  if (pourInfo.contains("particle_steps")) particleSteps += pourInfo["particle_steps"].get<int64_t>();
-
-  {
-    Simulation sim(sceneFor(cfg));
-    sim.loadState(packing);
-    int64_t base = 0;
-    for (uint8_t im : packing.particles.immobile) base += im;
-    const Snapshot s = takeSnapshot(sim, "packing", 0, 0, cfg, {}, opt.outDir + "/snapshots/packing.csv",
-                                    "snapshots/packing.csv");
-    result["packing"] = {{"file", fs::absolute(packingPath).string()},
-                         {"n_mobile", static_cast<int64_t>(packing.particles.size()) - base},
-                         {"n_base", base},
-                         {"pour", pourInfo},
-                         {"snapshot", s.json}};
-    result["summary"]["initial"] = {{"saturation_stress", s.json["saturation_stress"]},
-                                    {"height", s.json["height"]},
-                                    {"apparent_mass", s.json["apparent_mass"]},
-                                    {"janssen", s.json["janssen"]},
-                                    {"vanel_clement", s.json["vanel_clement"]}};
+  std::unique_ptr<Checkpointer> cp;
+  auto setStudy = [&] {
+    if (!cp) return;
+    cp->study = {{"config", cfgJson},
+                 {"packing_cache", fs::absolute(cache).string()},
+                 {"app", opt.appData},
+                 {"stage", stage},
+                 {"next_run", nextRun},
+                 {"particle_steps", particleSteps},
+                 {"resumes", resumes},
+                 {"wall_seconds", exactNumber(wallBefore + sessionSeconds())},
+                 {"result", result}};
+  };
+  if (opt.checkpoints) {
+    cp = std::make_unique<Checkpointer>(cpPath, cfg.checkpoint_interval, opt.control.stopRequested);
+    cp->beforeWrite = [&](nlohmann::json& st) { st["wall_seconds"] = exactNumber(wallBefore + sessionSeconds()); };
+    if (!from) {
+      setStudy();
+      cp->write({{"tag", "start"}});
+    }
   }
-  result["runs"] = nlohmann::json::array();
-  result["summary"]["runs"] = nlohmann::json::array();
-  write();
-  int k = 0;
-  for (double v : cfg.sweep.speeds) {
-    if (cfg.study == "pour") break;
-    const std::string tag = "run" + std::to_string(k++);
-    WallRunResult r = runWall(cfg, packing, v, opt.outDir, tag, opt.control);
-    particleSteps += r.particleSteps;
-    result["runs"].push_back(std::move(r.run));
-    result["summary"]["runs"].push_back(std::move(r.summary));
-    finishProvenance();
-    write();
+  if (resumeTag != "start" && resumeTag != "between" && resumeTag != "pour" && resumeTag != "settle" &&
+      resumeTag != "move" && resumeTag != "relax")
+    throw StateFileError(cpPath + ": not a valid silodem checkpoint: unknown phase \"" + resumeTag + "\"");
+  const PhaseResume* pourResume = (from && (resumeTag == "pour" || resumeTag == "settle")) ? &phase : nullptr;
+  const PhaseResume* runResume = (from && (resumeTag == "move" || resumeTag == "relax")) ? &phase : nullptr;
+  if (runResume && (stage != "runs" || !phase.phase.contains("run") || phase.phase["run"] != "run" + std::to_string(nextRun)))
+    throw StateFileError(cpPath + ": not a valid silodem checkpoint: its wall run does not match its study progress");
+
+  try {
+    nlohmann::json pourInfo;
+    setStudy();
+    const std::string path = ensurePacking(cfg, cfgJson, cache, opt.control, &pourInfo, cp.get(), pourResume);
+    nlohmann::json header;
+    const EngineState packing = loadStateFile(path, header);
+    if (stage == "packing") {
+      if (pourInfo.contains("particle_steps")) particleSteps += pourInfo["particle_steps"].get<int64_t>();
+      Simulation sim(sceneFor(cfg));
+      sim.loadState(packing);
+      int64_t base = 0;
+      for (uint8_t im : packing.particles.immobile) base += im;
+      const Snapshot s = takeSnapshot(sim, "packing", 0, 0, cfg, {}, opt.outDir + "/snapshots/packing.csv",
+                                      "snapshots/packing.csv");
+      result["packing"] = {{"file", fs::absolute(path).string()},
+                           {"n_mobile", static_cast<int64_t>(packing.particles.size()) - base},
+                           {"n_base", base},
+                           {"pour", pourInfo},
+                           {"snapshot", s.json}};
+      result["summary"]["initial"] = {{"saturation_stress", s.json["saturation_stress"]},
+                                      {"height", s.json["height"]},
+                                      {"apparent_mass", s.json["apparent_mass"]},
+                                      {"janssen", s.json["janssen"]},
+                                      {"vanel_clement", s.json["vanel_clement"]}};
+      result["runs"] = nlohmann::json::array();
+      result["summary"]["runs"] = nlohmann::json::array();
+      stage = "runs";
+      nextRun = 0;
+      write();
+      setStudy();
+      if (cp) cp->write({{"tag", "between"}});
+    }
+    const size_t resumedRun = nextRun;  // the run a move/relax checkpoint belongs to
+    for (size_t k = nextRun; k < cfg.sweep.speeds.size() && cfg.study != "pour"; ++k) {
+      const std::string tag = "run" + std::to_string(k);
+      setStudy();
+      WallRunResult r = runWall(cfg, packing, cfg.sweep.speeds[k], opt.outDir, tag, opt.control, cp.get(),
+                                k == resumedRun ? runResume : nullptr);
+      particleSteps += r.particleSteps;
+      result["runs"].push_back(std::move(r.run));
+      result["summary"]["runs"].push_back(std::move(r.summary));
+      nextRun = k + 1;
+      finishProvenance();
+      write();
+      setStudy();
+      if (cp) cp->write({{"tag", "between"}});
+    }
+  } catch (const NumericalFailure& e) {
+    std::string kept = "the checkpoint this session resumed from";
+    if (!cp) kept = "no checkpoint (checkpoints are off)";
+    else if (cp->written() > 0) kept = "the last good checkpoint (" + cp->lastDescription() + ")";
+    throw NumericalFailure(std::string(e.what()) + "; kept " + kept + (cp ? " in " + cpPath : std::string()));
   }
   result["complete"] = true;
   finishProvenance();
   write();
+  if (cp) {
+    std::error_code ec;
+    fs::remove(cpPath, ec);
+  }
   return result;
+}
+
+}  // namespace
+
+nlohmann::json runStudy(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt) {
+  return execute(cfg, cfgJson, opt, nullptr);
+}
+
+nlohmann::json resumeStudy(const CheckpointData& checkpoint, const StudyOptions& options) {
+  const std::string cpPath = checkpointPath(options.outDir);
+  const ResolvedConfig rc = checkpointConfig(checkpoint, cpPath);
+  StudyOptions opt = options;
+  if (opt.packingCache.empty()) {
+    const nlohmann::json& st = checkpoint.header.at("study");
+    if (!st.contains("packing_cache") || !st["packing_cache"].is_string())
+      throw StateFileError(cpPath + ": not a valid silodem checkpoint: it names no packing cache");
+    opt.packingCache = st["packing_cache"].get<std::string>();
+  }
+  return execute(rc.config, rc.json, opt, &checkpoint);
 }
 
 }  // namespace silodem::studies

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "silodem/engine/simulation.h"
+#include "silodem/studies/checkpoint.h"
 #include "silodem/studies/run_control.h"
 #include "silodem/studies/study_config.h"
 
@@ -17,11 +18,14 @@ struct PourResult {
   double settleTime = 0;     // tau after that until quiescence
   double kineticEnergy = 0;  // per grain at the end, mgd
   int64_t particleSteps = 0;
-  double wallSeconds = 0;
+  double wallSeconds = 0;    // over all sessions, when resumed
 };
 
 // Throws StudyError if the packing does not settle within packing.settle_max_time and
-// NumericalFailure if the run goes numerically wrong.
-PourResult pourPacking(const StudyConfig& cfg, const RunControl& control);
+// NumericalFailure if the run goes numerically wrong. With `checkpoints`, writes checkpoints
+// of phase "pour" and "settle" as they fall due (and throws StopRequested after one when a stop
+// was requested); with `resume`, continues from such a checkpoint instead of starting afresh.
+PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkpointer* checkpoints = nullptr,
+                       const PhaseResume* resume = nullptr);
 
 }  // namespace silodem::studies

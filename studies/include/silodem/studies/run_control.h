@@ -19,6 +19,9 @@ struct Progress {
 struct RunControl {
   std::function<void(const Progress&)> progress;
   double progressInterval = 2;  // s of wall time between reports
+  // Polled between chunks of steps (a SIGINT/SIGTERM handler sets the flag behind it): true
+  // makes the run write a checkpoint and throw StopRequested.
+  std::function<bool()> stopRequested;
 };
 
 // A study that cannot reach its goal as configured (e.g. the packing does not settle).
@@ -27,6 +30,10 @@ struct StudyError : std::runtime_error {
 };
 // The simulation went numerically wrong; the message says step, particle and quantity.
 struct NumericalFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// A stop was requested and honoured: the checkpoint named in what() was written first.
+struct StopRequested : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "silodem/engine/simulation.h"
+#include "silodem/studies/checkpoint.h"
 #include "silodem/studies/run_control.h"
 #include "silodem/studies/study_config.h"
 
@@ -18,8 +19,12 @@ struct WallRunResult {
 };
 
 // `runDir` is the result folder; snapshot CSVs go to runDir/snapshots/<tag>_<label>.csv.
+// With `checkpoints`, writes checkpoints of phase "move" and "relax" as they fall due (their
+// phase JSON carries "run": `tag`; throws StopRequested after one when a stop was requested);
+// with `resume`, continues from such a checkpoint of this run. Throws NumericalFailure.
 WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double speed,
-                      const std::string& runDir, const std::string& tag, const RunControl& control);
+                      const std::string& runDir, const std::string& tag, const RunControl& control,
+                      Checkpointer* checkpoints = nullptr, const PhaseResume* resume = nullptr);
 
 std::string speedLabel(double speed);
 
