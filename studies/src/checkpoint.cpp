@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "silodem/studies/atomic_file.h"
+#include "silodem/studies/state_file.h"
 #include "silodem/studies/run_control.h"
 
 namespace silodem::studies {
@@ -17,15 +18,6 @@ namespace {
 constexpr char kMagic[8] = {'S', 'I', 'L', 'O', 'D', 'E', 'M', 'C'};
 constexpr uint32_t kFormat = 1;
 constexpr uint32_t kMaxStates = 64;
-
-uint64_t fnv1a(const char* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 template <class T> void put(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -67,7 +59,7 @@ std::string encodeCheckpoint(const CheckpointData& d) {
   };
   blob(d.state, d.header);
   for (size_t k = 0; k < d.kept.size(); ++k) blob(d.kept[k], {{"kind", "kept"}, {"index", k}});
-  put(out, fnv1a(out.data(), out.size()));
+  put(out, stateChecksum(out.data(), out.size()));
   return out;
 }
 
@@ -83,7 +75,7 @@ CheckpointData decodeCheckpoint(const std::string& bytes, const std::string& wha
   const size_t body = bytes.size() - sizeof(uint64_t);
   uint64_t stored;
   std::memcpy(&stored, bytes.data() + body, sizeof stored);
-  if (stored != fnv1a(bytes.data(), body)) bad(what, "checksum mismatch (corrupted or truncated)");
+  if (stored != stateChecksum(bytes.data(), body)) bad(what, "checksum mismatch (corrupted or truncated)");
   uint32_t format, count;
   std::memcpy(&format, bytes.data() + sizeof kMagic, sizeof format);
   std::memcpy(&count, bytes.data() + sizeof kMagic + sizeof format, sizeof count);

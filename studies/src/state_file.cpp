@@ -12,15 +12,6 @@ namespace {
 constexpr char kMagic[8] = {'S', 'I', 'L', 'O', 'D', 'E', 'M', 1};
 constexpr uint32_t kVersion = 1;
 
-uint64_t fnv1a(const char* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 class Writer {
  public:
   template <class T> void pod(const T& v) { out.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
@@ -63,6 +54,15 @@ class Reader {
 
 }  // namespace
 
+uint64_t stateChecksum(const char* data, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 std::string encodeState(const EngineState& s, const nlohmann::json& header) {
   Writer w;
   w.out.append(kMagic, sizeof kMagic);
@@ -80,7 +80,7 @@ std::string encodeState(const EngineState& s, const nlohmann::json& header) {
   w.array(s.pairSprings);
   w.array(s.sideWallSprings);
   w.array(s.floorSprings);
-  w.pod(fnv1a(w.out.data(), w.out.size()));
+  w.pod(stateChecksum(w.out.data(), w.out.size()));
   return w.out;
 }
 
@@ -92,7 +92,7 @@ EngineState decodeState(const std::string& bytes, nlohmann::json& header, const 
   const size_t body = bytes.size() - sizeof(uint64_t);
   uint64_t stored;
   std::memcpy(&stored, bytes.data() + body, sizeof stored);
-  if (stored != fnv1a(bytes.data(), body))
+  if (stored != stateChecksum(bytes.data(), body))
     throw StateFileError(what + ": not a valid silodem state file: checksum mismatch (corrupted or truncated)");
   Reader r(bytes, body, what);
   r.pos = sizeof kMagic;

@@ -4,6 +4,8 @@
 // the state's arrays, and an FNV-1a 64 checksum of everything before it. The reader checks
 // every length against the bytes left, so a truncated or corrupted file is refused with a
 // clear message instead of being half-read.
+#include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +18,9 @@ namespace silodem::studies {
 struct StateFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// FNV-1a 64 of the bytes: the checksum that closes state and checkpoint files.
+uint64_t stateChecksum(const char* data, size_t n);
 
 std::string encodeState(const EngineState& state, const nlohmann::json& header);
 // Throws StateFileError naming `what` (usually the path) and the defect.
