@@ -254,8 +254,8 @@ TEST(ConfigPresets, ValuesOfTheBrief) {
   EXPECT_EQ(qu.sweep.relax_max_time, 30);
   const StudyConfig qd = presetConfig("downward-sweep", "quick");
   EXPECT_EQ(qd.sweep.speeds, (std::vector<double>{-0.05}));
-  EXPECT_EQ(qd.sweep.move_distance, 1);
-  EXPECT_EQ(qd.sweep.snapshot_distances, (std::vector<double>{0.5}));
+  EXPECT_EQ(qd.sweep.move_distance, 0.5);
+  EXPECT_EQ(qd.sweep.snapshot_distances, (std::vector<double>{0.25}));
 
   const StudyConfig pu = presetConfig("upward-sweep", "paper");
   EXPECT_EQ(pu.packing.n, 50000);

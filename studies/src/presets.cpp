@@ -21,7 +21,7 @@ struct PresetRow {
 };
 
 const PresetRow kPresets[] = {
-    {"quick", "N = 3000 in R = 5 d; up: 0.1 and 0.05 d/tau over 2 d, down: -0.05 d/tau over 1 d; about ten minutes on 2 cores",
+    {"quick", "N = 3000 in R = 5 d; up: 0.1 and 0.05 d/tau over 2 d, down: -0.05 d/tau over 0.5 d; about ten minutes on 2 cores",
      [](StudyConfig& c) {
        c.packing.n = 3000;
        c.packing.radius = 5;
@@ -37,9 +37,13 @@ const PresetRow kPresets[] = {
        s.snapshot_distances = {0.3, 1.0, 1.6};
      },
      [](SweepConfig& s) {
+       // Moving down, the wall's friction drags wall grains into the wedges between the wall
+       // and the immobile base, where forces can grow without bound (a self-locking wedge:
+       // the paper's growth of the base stress). In this narrow silo one such wedge passed
+       // the 0.1 d overlap bound after 0.65 d of wall travel; 0.5 d stays clear of it.
        s.speeds = {-0.05};
-       s.move_distance = 1;
-       s.snapshot_distances = {0.5};
+       s.move_distance = 0.5;
+       s.snapshot_distances = {0.25};
      }},
     {"paper", "the paper's N = 50000 in R = 10 d and its five wall speeds, t_s = 1000 tau",
      [](StudyConfig& c) {
