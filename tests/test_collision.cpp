@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "free_space.h"
 #include "silodem/engine/simulation.h"
 
 using namespace silodem;
@@ -15,14 +16,7 @@ struct Bounce {
   double contactTime;
 };
 
-SceneConfig freeSpace(double dt) {
-  SceneConfig c;
-  c.cylinderRadius = 0;
-  c.hasFloor = false;
-  c.gravity = {0, 0, 0};
-  c.dt = dt;
-  return c;
-}
+using silodem::testing::freeSpace;
 
 // Two equal spheres approaching along x at relative speed v0.
 // `phase` in [0, 1) shifts where within a step the surfaces first touch.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "free_space.h"
 #include "silodem/engine/simulation.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/measurements.h"
@@ -24,14 +25,7 @@ namespace {
 
 constexpr double kKn = 2e5;  // the paper's k_n, mg/d (SceneConfig's default)
 
-SceneConfig freeSpace(double dt = 1e-4) {
-  SceneConfig c;
-  c.cylinderRadius = 0;
-  c.hasFloor = false;
-  c.gravity = {0, 0, 0};
-  c.dt = dt;
-  return c;
-}
+using silodem::testing::freeSpace;
 
 // Velocity Verlet's limit dt = 2/omega_0, omega_0 = sqrt(k_n/m_eff).
 double verletLimit(double meff) { return 2 / std::sqrt(kKn / meff); }

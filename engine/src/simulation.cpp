@@ -93,8 +93,11 @@ inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3&
   const Vec3 r = p.pos[i];
   const double a = p.radius[i];
   const double m = p.mass[i];
-  wallFz[i] = 0;
-  floorFz[i] = 0;
+  // Only a real step records the wall forces for observe(); an evaluation (contacts()) reads.
+  if constexpr (Update) {
+    wallFz[i] = 0;
+    floorFz[i] = 0;
+  }
   const double R = cfg.cylinderRadius;
   if (R > 0) {
     const double rho2 = r.x * r.x + r.y * r.y;
@@ -110,7 +113,7 @@ inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3&
           contactForce<L, WF, Update>(rho + a - R, n, vrel, m, cfg.contact.mu_wall, lc, s);
       F += c.force;
       if constexpr (WF) T -= a * c.nxFt;
-      wallFz[i] = c.force.z;
+      if constexpr (Update) wallFz[i] = c.force.z;
       if (rec) rec[(*nrec)++] = {ContactKind::SideWall, i, -1, a * n, c.force, c.fn, c.ft, rho + a - R};
     } else if constexpr (WF && Update) {
       wallShear[i] = {};
@@ -126,7 +129,7 @@ inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3&
       const ContactResult c = contactForce<L, WF, Update>(a - h, n, vrel, m, cfg.contact.mu_wall, lc, s);
       F += c.force;
       if constexpr (WF) T -= a * c.nxFt;
-      floorFz[i] = c.force.z;
+      if constexpr (Update) floorFz[i] = c.force.z;
       if (rec) rec[(*nrec)++] = {ContactKind::Floor, i, -1, h * n, c.force, c.fn, c.ft, a - h};
     } else if constexpr (WF && Update) {
       floorShear[i] = {};
@@ -406,13 +409,13 @@ Observables Simulation::observe() const {
 }
 
 std::vector<ContactRecord> Simulation::contacts() const {
-  Impl& s = const_cast<Impl&>(*impl_);  // evaluation only: Update=false leaves springs alone
+  // Evaluation only: with Update = false the wall kernel writes nothing, so the const_cast is
+  // just to share the step's (non-const) kernel.
+  Impl& s = const_cast<Impl&>(*impl_);
   std::vector<ContactRecord> out;
   if (s.list.buildPos.size() != s.p.size()) return out;
   const ParticleArrays& p = s.p;
   const int n = static_cast<int>(p.size());
-  // Springs are read, not advanced; walls write only wallFz/floorFz, which this restores.
-  std::vector<double> wfz = s.wallFz, ffz = s.floorFz;
   auto run = [&](auto lawTag, auto pfTag, auto wfTag) {
     constexpr NormalLaw L = decltype(lawTag)::value;
     constexpr bool PF = decltype(pfTag)::value, WF = decltype(wfTag)::value;
@@ -449,8 +452,6 @@ std::vector<ContactRecord> Simulation::contacts() const {
     if (s.pairFriction) { if (s.wallFriction) run(H{}, T{}, T{}); else run(H{}, T{}, F{}); }
     else { if (s.wallFriction) run(H{}, F{}, T{}); else run(H{}, F{}, F{}); }
   }
-  s.wallFz = std::move(wfz);
-  s.floorFz = std::move(ffz);
   return out;
 }
 
