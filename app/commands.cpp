@@ -17,6 +17,7 @@
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/study.h"
+#include "silodem/studies/tradeoff.h"
 #ifdef SILODEM_HAVE_RENDER
 #include "silodem/render/study_renderer.h"
 #endif
@@ -109,6 +110,33 @@ int finishStudy(const std::function<void(studies::StudyOptions&)>& run, studies:
   return rcode;
 }
 
+// A tradeoff keeps no checkpoint: its result.json, "complete": false, is where it continues.
+bool tradeoffInterrupted(const std::string& dir) {
+  try {
+    const nlohmann::json r = nlohmann::json::parse(studies::readFile(dir + "/result.json"));
+    return r.value("study", "") == "tradeoff" && !r.value("complete", true);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+int resumeTradeoffCommand(const ResumeOptions& o) {
+  if (::access(o.dir.c_str(), W_OK) != 0) {
+    std::fprintf(stderr, "silodem: resume: %s: cannot write in the run folder: %s\n", o.dir.c_str(),
+                 std::strerror(errno));
+    return kExitBadInput;
+  }
+  if (!o.quiet) std::fprintf(stderr, "silodem: resuming the tradeoff in %s from its result.json\n", o.dir.c_str());
+  studies::StudyOptions so;
+  so.outDir = o.dir;
+  so.packingCache = (fs::absolute(o.dir).parent_path() / "packings").string();
+  return finishStudy(
+      [&](studies::StudyOptions& opt) {
+        studies::resumeTradeoff(opt.outDir, opt);
+      },
+      so, "tradeoff", !o.noRender, o.quiet);
+}
+
 }  // namespace
 
 int renderCommand(const std::string& dir, bool quiet) {
@@ -168,6 +196,7 @@ int resumeCommand(const ResumeOptions& o) {
     std::fprintf(stderr, "silodem: resume: %s: no such run folder\n", o.dir.c_str());
     return kExitBadInput;
   }
+  if (!fs::exists(path) && tradeoffInterrupted(o.dir)) return resumeTradeoffCommand(o);
   if (!fs::exists(path)) {
     std::string why = "no checkpoint to resume from";
     try {

@@ -17,6 +17,7 @@ silodem_test(test_measurements test_measurements.cpp)
 silodem_test(test_config test_config.cpp)
 silodem_test(test_stability test_stability.cpp)
 silodem_test(test_study test_study.cpp)
+silodem_test(test_tradeoff test_tradeoff.cpp)
 target_compile_definitions(test_study PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Runs the silodem binary from outside (exit codes, checkpoints, resume).
 silodem_test(test_cli test_cli.cpp)

@@ -152,7 +152,7 @@ std::vector<std::pair<std::string, std::string>> allStudyPresets() {
 
 TEST(ConfigJson, RoundTripIsIdentityForEveryPreset) {
   auto combos = allStudyPresets();
-  ASSERT_EQ(combos.size(), 9u);
+  ASSERT_EQ(combos.size(), 12u);
   for (const auto& [study, preset] : combos) {
     SCOPED_TRACE(study + "/" + preset);
     const StudyConfig c = presetConfig(study, preset);
@@ -227,12 +227,13 @@ TEST(ConfigJson, IntegralFloatsAreIntegers) {
 
 // ---- Presets ------------------------------------------------------------------------------------
 
-TEST(ConfigPresets, ListNamesThreeStudiesWithThreePresets) {
+TEST(ConfigPresets, ListNamesFourStudiesWithThreePresets) {
   const auto studies = listStudies();
-  ASSERT_EQ(studies.size(), 3u);
+  ASSERT_EQ(studies.size(), 4u);
   EXPECT_EQ(studies[0].name, "pour");
   EXPECT_EQ(studies[1].name, "upward-sweep");
   EXPECT_EQ(studies[2].name, "downward-sweep");
+  EXPECT_EQ(studies[3].name, "tradeoff");
   for (const StudyInfo& s : studies) {
     EXPECT_FALSE(s.description.empty());
     EXPECT_EQ(s.defaultPreset, "quick");

@@ -134,17 +134,26 @@ class Reader {
   }
 
   void numbers(const char* key, std::vector<double>& out) {
+    list(key, out, "a number", [](const json& e, double& x) {
+      if (!e.is_number()) return false;
+      x = e.get<double>();
+      return true;
+    });
+  }
+
+  void integers(const char* key, std::vector<int>& out) {
+    list(key, out, "an integer", [](const json& e, int& x) {
+      int64_t i = 0;
+      if (!asInt64(e, i) || i < INT_MIN || i > INT_MAX) return false;
+      x = static_cast<int>(i);
+      return true;
+    });
+  }
+
+  void boolean(const char* key, bool& out) {
     if (const json* v = find(key)) {
-      if (!v->is_array()) fail(key, *v, "an array of numbers");
-      std::vector<double> values;
-      for (size_t i = 0; i < v->size(); ++i) {
-        const json& e = (*v)[i];
-        if (!e.is_number()) {
-          throw ConfigError(at(key) + "[" + std::to_string(i) + "]", valueText(e), "a number");
-        }
-        values.push_back(e.get<double>());
-      }
-      out = std::move(values);
+      if (!v->is_boolean()) fail(key, *v, "true or false");
+      out = v->get<bool>();
     }
   }
 
@@ -168,6 +177,19 @@ class Reader {
   }
 
  private:
+  // An array whose every element `convert` accepts; the first it refuses is named with its index.
+  template <class T, class Convert>
+  void list(const char* key, std::vector<T>& out, const std::string& element, Convert convert) {
+    if (const json* v = find(key)) {
+      if (!v->is_array()) fail(key, *v, "an array of " + element.substr(element.find(' ') + 1) + "s");
+      std::vector<T> values(v->size());
+      for (size_t i = 0; i < v->size(); ++i)
+        if (!convert((*v)[i], values[i]))
+          throw ConfigError(at(key) + "[" + std::to_string(i) + "]", valueText((*v)[i]), element);
+      out = std::move(values);
+    }
+  }
+
   const json* find(const char* key) {
     known_.emplace_back(key);
     auto it = j_.find(key);
@@ -341,6 +363,48 @@ void validateSweep(const SweepConfig& s, const std::string& study) {
   greater("sweep.relax_max_time", s.relax_max_time, 0);
 }
 
+// The grid may go past the 10-steps-per-contact rule (that is what it measures) but not past
+// the stability limit, where a run only explodes.
+void validateTradeoff(const TradeoffConfig& t, const ModelConfig& m) {
+  intWithin("tradeoff.n", t.n, 1, 10000000);
+  atLeast("tradeoff.radius", t.radius, 3);
+  within("tradeoff.wall_speed", t.wall_speed, 0, 10, true);
+  greater("tradeoff.move_distance", t.move_distance, 0);
+  greater("tradeoff.settle_threshold", t.settle_threshold, 0);
+  greater("tradeoff.relax_max_time", t.relax_max_time, 0);
+  const double fMax =
+      m.contact.law == NormalLaw::Hertz ? std::max(1.0, std::sqrt(m.max_overlap / m.contact.d_ref)) : 1.0;
+  auto stableDt = [&](double kn) { return 2 / std::sqrt(fMax * kn / 0.5); };
+  auto each = [](const std::string& name, const auto& v, auto check) {
+    for (size_t i = 0; i < v.size(); ++i) check(name + "[" + std::to_string(i) + "]", v[i]);
+  };
+  each("tradeoff.dts", t.dts, [&](const std::string& f, double dt) {
+    greater(f, dt, 0);
+    if (!(dt < stableDt(m.contact.kn)))
+      fail(f, dt, "> 0 and < " + limitDown(stableDt(m.contact.kn)),
+           "velocity Verlet is unstable above dt = 2/omega_0 at model.kn");
+  });
+  each("tradeoff.kns", t.kns, [&](const std::string& f, double kn) {
+    greater(f, kn, 0);
+    // Each k_n runs at dt scaled by sqrt(k_n0/k_n): its stability margin is the base one.
+  });
+  each("tradeoff.skins", t.skins, [&](const std::string& f, double v) { within(f, v, 0, 2, true); });
+  each("tradeoff.settle_thresholds", t.settle_thresholds,
+       [&](const std::string& f, double v) { greater(f, v, 0); });
+  each("tradeoff.sizes", t.sizes, [&](const std::string& f, int v) {
+    intWithin(f, v, 1, 10000000);
+    // R scales as N^(1/3) at a fixed aspect: it must stay a bulk (packing.radius >= 3 d).
+    const double r = t.radius * std::cbrt(static_cast<double>(v) / t.n);
+    if (r < 3)
+      throw ConfigError(f, std::to_string(v), "an integer >= " + std::to_string(static_cast<int>(std::ceil(t.n * 27 / (t.radius * t.radius * t.radius)))),
+                        "R = tradeoff.radius (N/tradeoff.n)^(1/3) = " + num(r) + " d is below 3 d");
+  });
+  each("tradeoff.speeds", t.speeds, [&](const std::string& f, double v) { within(f, v, 0, 10, true); });
+  intWithin("tradeoff.replicas", t.replicas, 1, 100);
+  intWithin("tradeoff.noise_replicas", t.noise_replicas, 0, 100);
+  each("tradeoff.tolerances", t.tolerances, [&](const std::string& f, double v) { within(f, v, 0, 1, true); });
+}
+
 std::string trim(const std::string& s) {
   const char* ws = " \t\r\n";
   const size_t b = s.find_first_not_of(ws);
@@ -368,7 +432,7 @@ json toJson(const StudyConfig& c) {
   const PackingConfig& p = c.packing;
   const MeasureConfig& m = c.measure;
   const SweepConfig& s = c.sweep;
-  return json{
+  json out{
       {"study", c.study},
       {"preset", c.preset},
       {"threads", c.threads},
@@ -416,6 +480,27 @@ json toJson(const StudyConfig& c) {
         {"relax_threshold", s.relax_threshold},
         {"relax_max_time", s.relax_max_time}}},
   };
+  // Only the tradeoff study has a grid: other studies' results do not carry an unused section.
+  if (c.study == "tradeoff") {
+    const TradeoffConfig& t = c.tradeoff;
+    out["tradeoff"] = {{"n", t.n},
+                       {"radius", t.radius},
+                       {"wall_speed", t.wall_speed},
+                       {"move_distance", t.move_distance},
+                       {"settle_threshold", t.settle_threshold},
+                       {"relax_max_time", t.relax_max_time},
+                       {"dts", t.dts},
+                       {"kns", t.kns},
+                       {"skins", t.skins},
+                       {"settle_thresholds", t.settle_thresholds},
+                       {"sizes", t.sizes},
+                       {"speeds", t.speeds},
+                       {"replicas", t.replicas},
+                       {"noise_replicas", t.noise_replicas},
+                       {"seed_replica", t.seed_replica},
+                       {"tolerances", t.tolerances}};
+  }
+  return out;
 }
 
 StudyConfig fromJson(const json& j) {
@@ -476,6 +561,29 @@ StudyConfig fromJson(const json& j) {
     s.number("relax_threshold", k.relax_threshold);
     s.number("relax_max_time", k.relax_max_time);
   });
+  r.object("tradeoff", [&](Reader& t) {
+    if (c.study != "tradeoff")
+      throw ConfigError("tradeoff", "{...}", "absent unless study is \"tradeoff\"",
+                        "study " + json(c.study).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                            " has no tradeoff grid");
+    TradeoffConfig& k = c.tradeoff;
+    t.integer("n", k.n);
+    t.number("radius", k.radius);
+    t.number("wall_speed", k.wall_speed);
+    t.number("move_distance", k.move_distance);
+    t.number("settle_threshold", k.settle_threshold);
+    t.number("relax_max_time", k.relax_max_time);
+    t.numbers("dts", k.dts);
+    t.numbers("kns", k.kns);
+    t.numbers("skins", k.skins);
+    t.numbers("settle_thresholds", k.settle_thresholds);
+    t.integers("sizes", k.sizes);
+    t.numbers("speeds", k.speeds);
+    t.integer("replicas", k.replicas);
+    t.integer("noise_replicas", k.noise_replicas);
+    t.boolean("seed_replica", k.seed_replica);
+    t.numbers("tolerances", k.tolerances);
+  });
   r.finish();
   return c;
 }
@@ -505,7 +613,8 @@ void validate(const StudyConfig& c) {
   validateModel(c.model);
   validatePacking(c.packing);
   validateMeasure(c.measure);
-  validateSweep(c.sweep, c.study);
+  if (c.study == "tradeoff") validateTradeoff(c.tradeoff, c.model);
+  else validateSweep(c.sweep, c.study);
 }
 
 // ---- Layering --------------------------------------------------------------------------------
@@ -554,7 +663,12 @@ void applySet(json& cfg, const std::string& assignment) {
   if (value.is_discarded()) value = text;  // not JSON: a bare word such as hertz
 
   // The schema is the shape of a full config; the defaults are only there to give it keys.
-  static const json schema = toJson(StudyConfig{});
+  // (as the tradeoff study's, the only one with every section).
+  static const json schema = [] {
+    StudyConfig all;
+    all.study = "tradeoff";
+    return toJson(all);
+  }();
   const json* level = &schema;
   json overlay;
   json* slot = &overlay;

@@ -18,6 +18,7 @@ struct PresetRow {
   void (*common)(StudyConfig&);
   void (*upward)(SweepConfig&);
   void (*downward)(SweepConfig&);
+  void (*tradeoff)(TradeoffConfig&);
 };
 
 const PresetRow kPresets[] = {
@@ -44,6 +45,9 @@ const PresetRow kPresets[] = {
        s.speeds = {-0.05};
        s.move_distance = 0.5;
        s.snapshot_distances = {0.25};
+     },
+     [](TradeoffConfig&) {
+       // The TradeoffConfig defaults are the quick grid.
      }},
     {"paper", "the paper's N = 50000 in R = 10 d and its five wall speeds, t_s = 1000 tau",
      [](StudyConfig& c) {
@@ -62,6 +66,13 @@ const PresetRow kPresets[] = {
        s.speeds = {-0.1, -1e-2, -1e-3, -1e-4, -1e-5};
        s.move_time = 1000;
        s.snapshot_distances = {0.1, 1, 10};
+     },
+     [](TradeoffConfig& t) {
+       // The quick grid on a scene twice as wide, with replicas enough to resolve 5 %.
+       t.n = 6400;
+       t.radius = 8;
+       t.sizes = {3200, 6400, 12800};
+       t.replicas = 4;
      }},
     {"tiny", "N = 400 in R = 3 d, one short fast move, loose settling; for CI end-to-end tests",
      [](StudyConfig& c) {
@@ -89,10 +100,27 @@ const PresetRow kPresets[] = {
        s.speeds = {-0.1};
        s.move_distance = 0.5;
        s.snapshot_distances = {0.25};
+     },
+     [](TradeoffConfig& t) {
+       // Two values a sweep, cheap ones: enough to exercise every sweep end to end.
+       t.n = 300;
+       t.radius = 3;
+       t.move_distance = 0.2;
+       t.settle_threshold = 1e-6;
+       t.relax_max_time = 5;
+       t.dts = {1e-4, 2e-4};
+       t.kns = {2e5, 2e4};
+       t.skins = {0.3, 0.6};
+       t.settle_thresholds = {1e-5, 1e-6};
+       t.sizes = {300, 400};
+       t.speeds = {0.3, 0.1};
+       t.replicas = 2;
+       t.noise_replicas = 1;
+       t.seed_replica = false;
      }},
 };
 
-enum class Direction { None, Up, Down };
+enum class Direction { None, Up, Down, Grid };
 
 struct StudyRow {
   const char* name;
@@ -109,6 +137,10 @@ const StudyRow kStudies[] = {
     {"downward-sweep",
      "from one poured packing, move the side wall down at each speed, stop, relax, measure",
      Direction::Down},
+    {"tradeoff",
+     "one small scene over a grid of dt, k_n, skin, settling, size and wall speed: cost against "
+     "the error of the headline results, with replicas for the noise",
+     Direction::Grid},
 };
 
 template <class Rows>
@@ -149,6 +181,7 @@ StudyConfig presetConfig(const std::string& study, const std::string& preset) {
   // A pour moves no wall: its sweep keeps the (empty) defaults.
   if (s->direction == Direction::Up) p->upward(c.sweep);
   if (s->direction == Direction::Down) p->downward(c.sweep);
+  if (s->direction == Direction::Grid) p->tradeoff(c.tradeoff);
   return c;
 }
 

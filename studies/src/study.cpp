@@ -17,6 +17,7 @@
 #include "silodem/studies/scene_setup.h"
 #include "silodem/studies/snapshot.h"
 #include "silodem/studies/state_file.h"
+#include "silodem/studies/tradeoff.h"
 #include "silodem/studies/wall_run.h"
 
 namespace silodem::studies {
@@ -25,12 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string isoNow() {
-  const std::time_t t = std::time(nullptr);
-  char b[32];
-  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return b;
-}
 
 // Only what shapes the packing decides whether a cached one can be reused.
 nlohmann::json packingKey(const nlohmann::json& cfgJson) {
@@ -302,6 +297,13 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
 }  // namespace
 
 nlohmann::json runStudy(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt) {
+  // A grid of small runs, resumed run by run from its result.json (tradeoff.h).
+  if (cfg.study == "tradeoff") {
+    checkPackingFile(packingFile(cfgJson, opt.packingCache.empty() ? opt.outDir : opt.packingCache), cfgJson);
+    fs::create_directories(opt.outDir);
+    FolderLock lock(opt.outDir);
+    return runTradeoff(cfg, cfgJson, opt);
+  }
   return execute(cfg, cfgJson, opt, nullptr);
 }
 

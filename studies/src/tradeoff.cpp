@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -17,6 +18,7 @@
 #include "silodem/studies/pour.h"
 #include "silodem/studies/scene_setup.h"
 #include "silodem/studies/scenes.h"
+#include "silodem/studies/state_file.h"
 #include "silodem/studies/wall_run.h"
 
 namespace silodem::studies {
@@ -28,6 +30,7 @@ using nlohmann::json;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
 
 std::string num(double v) {
   char b[32];
@@ -151,6 +154,18 @@ EngineState restartedAtZero(EngineState st) {
   return st;
 }
 
+// The base packing moved by up to 1e-9 d per axis, grain by grain, with the k-th random nudge
+// (k = 0: unchanged): runs from such packings differ only by the chaos of the grain dynamics.
+EngineState nudged(const EngineState& st, int k) {
+  if (k == 0) return st;
+  EngineState out = st;
+  std::mt19937_64 rng(1000003ull * static_cast<uint64_t>(k) + 7);
+  std::uniform_real_distribution<double> u(-1e-9, 1e-9);
+  for (size_t i = 0; i < out.particles.size(); ++i)
+    if (!out.particles.immobile[i]) out.particles.pos[i] += Vec3{u(rng), u(rng), u(rng)};
+  return out;
+}
+
 // One point of the grid.
 struct Setting {
   std::string sweep;
@@ -161,16 +176,39 @@ struct Setting {
   double packingSeconds = 0;
   bool packingShared = true;  // the packing is the base packing (its cost not the run's)
   bool resettle = false;      // settle again under this model before moving the wall
+  int replicas = 1;           // runs, from nudges firstNudge, firstNudge + 1, ...
+  int firstNudge = 0;
   std::string tag;
 };
 
+double valueOf(const json& run, const char* key) {
+  if (!run.contains("results") || !run["results"].contains(key)) return kNaN;
+  const json& v = run["results"][key]["value"];
+  return v.is_null() ? kNaN : v.get<double>();
+}
+
+json numberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
 class Runner {
  public:
-  Runner(const StudyConfig& base, const TradeoffOptions& o, const RunControl& control)
-      : base_(base), o_(o), control_(control) {
+  Runner(const StudyConfig& cfg, const json& cfgJson, const StudyOptions& opt, const json* previous)
+      : cfg_(cfg), t_(cfg.tradeoff), cfgJson_(cfgJson), opt_(opt) {
     namespace fs = std::filesystem;
-    if (o.outDir.empty()) throw StudyError("tradeoff: no output folder given");
-    fs::create_directories(o.outDir + "/runs/snapshots");
+    if (opt.outDir.empty()) throw StudyError("tradeoff: no output folder given");
+    fs::create_directories(opt.outDir + "/runs/snapshots");
+    cache_ = opt.packingCache.empty() ? opt.outDir + "/packings" : opt.packingCache;
+    startTime_ = isoNow();
+    // Replica runs of an interrupted session of the same config are taken as they are.
+    if (previous && previous->contains("runs"))
+      for (const json& r : (*previous)["runs"])
+        for (const json& rep : r.value("replicas", json::array()))
+          if (rep.contains("key") && rep.value("status", "") != "") done_[rep["key"].get<std::string>()] = rep;
+    if (previous && previous->contains("provenance")) {
+      const json& p = (*previous)["provenance"];
+      secondsBefore_ = p.contains("wall_seconds") ? p["wall_seconds"].value("value", 0.0) : 0.0;
+      resumes_ = p.value("resumes", 0) + 1;
+      startTime_ = p.value("start_time", startTime_);
+    }
   }
 
   json run();
@@ -179,6 +217,8 @@ class Runner {
   StudyConfig baseConfig() const;
   RunControl sub(const std::string& what) const;
   void checkStop();
+  EngineState packingFor(const StudyConfig& c, const std::string& what, json* info, double* seconds);
+  json runReplica(const Setting& s, int nudge, const std::string& tag);
   json runSetting(const Setting& s);
   Restitution restitutionFor(const StudyConfig& c);
   double driftFor(const StudyConfig& c, const EngineState& packing);
@@ -186,35 +226,41 @@ class Runner {
   json assemble(bool complete) const;
   void write(bool complete) const;
 
-  const StudyConfig& base_;
-  const TradeoffOptions& o_;
-  const RunControl& control_;
+  const StudyConfig& cfg_;
+  const TradeoffConfig& t_;
+  const json& cfgJson_;
+  const StudyOptions& opt_;
+  std::string cache_;
+  std::string startTime_;
+  double secondsBefore_ = 0;
+  int resumes_ = 0;
+  Clock::time_point t0_ = Clock::now();
   json runs_ = json::array();
   json packings_ = json::array();
-  std::map<std::string, json> cache_;  // results of identical settings, by config
+  std::map<std::string, json> done_;          // replica runs by key (this session's and resumed)
+  std::map<std::string, std::string> firstTag_;  // setting key -> tag of the first run of it
   std::map<std::string, Restitution> restitution_;
   std::map<std::string, double> drift_;
 };
 
 StudyConfig Runner::baseConfig() const {
-  StudyConfig c = base_;
-  c.study = "tradeoff";
-  c.packing.n = o_.n;
-  c.packing.radius = o_.radius;
-  c.packing.settle_threshold = o_.settleThreshold;
-  c.sweep.speeds = {o_.wallSpeed};
-  c.sweep.move_distance = o_.moveDistance;
+  StudyConfig c = cfg_;
+  c.packing.n = t_.n;
+  c.packing.radius = t_.radius;
+  c.packing.settle_threshold = t_.settle_threshold;
+  c.sweep.speeds = {t_.wall_speed};
+  c.sweep.move_distance = t_.move_distance;
   c.sweep.move_time = 0;
-  c.sweep.snapshot_distances = {0.3 * o_.moveDistance};
-  c.sweep.relax_threshold = o_.settleThreshold;
-  c.sweep.relax_max_time = o_.relaxMaxTime;
+  c.sweep.snapshot_distances = {0.3 * t_.move_distance};
+  c.sweep.relax_threshold = t_.settle_threshold;
+  c.sweep.relax_max_time = t_.relax_max_time;
   return c;
 }
 
 RunControl Runner::sub(const std::string& what) const {
-  RunControl r = control_;
-  if (control_.progress) {
-    auto outer = control_.progress;
+  RunControl r = opt_.control;
+  if (r.progress) {
+    auto outer = r.progress;
     r.progress = [outer, what](const Progress& p) {
       Progress q = p;
       q.phase = "tradeoff " + what + ": " + p.phase;
@@ -225,11 +271,28 @@ RunControl Runner::sub(const std::string& what) const {
 }
 
 void Runner::checkStop() {
-  if (control_.stopRequested && control_.stopRequested()) {
+  if (opt_.control.stopRequested && opt_.control.stopRequested()) {
     write(false);
-    throw StopRequested("tradeoff stopped on request; the runs done so far are in " + o_.outDir +
-                        "/tradeoff.json");
+    throw StopRequested("the tradeoff runs done so far are in " + opt_.outDir + "/result.json");
   }
+}
+
+// A packing from the shared cache (poured and saved there when missing): a resumed or repeated
+// tradeoff pours nothing twice.
+EngineState Runner::packingFor(const StudyConfig& c, const std::string& what, json* info, double* seconds) {
+  json pour;
+  // A stop inside the pour is honoured at its next poll; no pour checkpoint is kept (the
+  // resumed study pours again).
+  Checkpointer stopper(opt_.outDir + "/runs/stop.state", 1e300, opt_.control.stopRequested);
+  const std::string path = ensurePacking(c, toJson(c), cache_, sub(what), &pour, &stopper);
+  json header;
+  EngineState st = loadStateFile(path, header);
+  *seconds = pour.contains("wall_seconds") ? pour["wall_seconds"].value("value", 0.0) : 0.0;
+  if (info) {
+    *info = {{"name", what}, {"file", std::filesystem::absolute(path).string()}, {"particles", st.particles.size()},
+             {"pour", pour}};
+  }
+  return st;
 }
 
 std::string modelKey(const StudyConfig& c) {
@@ -238,6 +301,18 @@ std::string modelKey(const StudyConfig& c) {
   s.precision(17);
   s << int(k.law) << ' ' << k.kn << ' ' << k.kt << ' ' << k.gamma_n << ' ' << k.gamma_t << ' ' << c.model.dt;
   return s.str();
+}
+
+// What decides a run's outcome: the model, the scene and the packing it starts from.
+std::string settingKey(const Setting& s) {
+  const StudyConfig& c = s.cfg;
+  std::ostringstream key;
+  key.precision(17);
+  key << modelKey(c) << ' ' << c.model.contact.mu << ' ' << c.model.contact.mu_wall << ' ' << c.model.skin << ' '
+      << c.packing.n << ' ' << c.packing.radius << ' ' << c.packing.settle_threshold << ' ' << c.sweep.speeds[0]
+      << ' ' << c.sweep.move_distance << ' ' << c.sweep.relax_threshold << ' ' << c.sweep.relax_max_time << ' '
+      << c.packing.seed << ' ' << s.packingName << ' ' << c.threads;
+  return key.str();
 }
 
 Restitution Runner::restitutionFor(const StudyConfig& c) {
@@ -252,6 +327,79 @@ double Runner::driftFor(const StudyConfig& c, const EngineState& packing) {
   auto it = drift_.find(key);
   if (it != drift_.end()) return it->second;
   return drift_[key] = energyDrift(packing, sceneFor(c));
+}
+
+// One run of a setting from its packing with the given nudge: the cost and the results.
+json Runner::runReplica(const Setting& s, int nudge, const std::string& tag) {
+  const StudyConfig& c = s.cfg;
+  json rep;
+  rep["nudge"] = nudge;
+  std::fprintf(stderr, "tradeoff: %s = %s, replica %d ...\n", s.sweep.c_str(), num(s.value).c_str(), nudge);
+  Checkpointer stopper(opt_.outDir + "/runs/stop.state", 1e300, opt_.control.stopRequested);
+  try {
+    const auto t0 = Clock::now();
+    int64_t steps = 0;
+    EngineState start = nudged(*s.packing, nudge);
+    if (s.resettle) {
+      // The packing was made stiffer: let it find the overlaps of this model first.
+      Simulation sim(sceneFor(c));
+      sim.setMaxOverlapAllowed(c.model.max_overlap);
+      sim.loadState(start);
+      NumericalError err;
+      const double t = sim.time();
+      const bool ok = settle(sim, c.packing.settle_threshold, c.packing.settle_max_time,
+                             std::max<int64_t>(1, std::llround(0.2 / c.model.dt)), &err);
+      if (!ok && sim.time() - t < c.packing.settle_max_time) throw NumericalFailure("resettle: " + err.message());
+      rep["resettle"] = {{"settled", ok}, {"time", quantity(sim.time() - t, "tau")}};
+      steps += std::llround((sim.time() - t) / c.model.dt) * static_cast<int64_t>(sim.particles().size());
+      start = restartedAtZero(sim.saveState());
+    }
+    const WallRunResult w = runWall(c, start, c.sweep.speeds[0], opt_.outDir + "/runs", tag,
+                                    sub(s.sweep + "=" + num(s.value) + " #" + std::to_string(nudge)), &stopper);
+    const double secs = since(t0);
+    steps += w.particleSteps;
+    rep["status"] = "ok";
+    rep["wall_seconds"] = secs;
+    rep["particle_steps"] = steps;
+    rep["relaxed_to_threshold"] = w.run.at("relaxed_to_threshold");
+    rep["relax_time"] = w.run.at("relax_time");
+    const json& sum = w.summary;
+    auto val = [&](const char* k) {
+      const json& q = sum.at(k).at("value");
+      return q.is_null() ? kNaN : q.get<double>();
+    };
+    double maxOverlap = 0;
+    for (const json& snap : w.run.at("snapshots")) {
+      const json& q = snap.at("max_overlap").at("value");
+      if (!q.is_null()) maxOverlap = std::max(maxOverlap, q.get<double>());
+    }
+    json& r = rep["results"];
+    r["saturation_stress"] = numberOrNull(val("final_saturation_stress"));
+    r["min_saturation_stress"] = numberOrNull(val("min_saturation_stress"));
+    r["janssen_l"] = numberOrNull(val("final_l"));
+    r["kappa"] = numberOrNull(val("final_kappa"));
+    r["height_change_percent"] = numberOrNull(val("height_change_percent"));
+    r["max_overlap"] = numberOrNull(maxOverlap);
+    r["initial_saturation_stress"] = numberOrNull(val("initial_saturation_stress"));
+    r["final_apparent_mass"] = numberOrNull(val("final_apparent_mass"));
+  } catch (const StopRequested&) {
+    std::error_code ec;
+    std::filesystem::remove(opt_.outDir + "/runs/stop.state", ec);
+    write(false);
+    throw StopRequested("the tradeoff runs done so far are in " + opt_.outDir + "/result.json");
+  } catch (const NumericalFailure& f) {
+    rep["status"] = std::string("numerical failure: ") + f.what();
+  } catch (const StudyError& f) {
+    rep["status"] = std::string("failed: ") + f.what();
+  }
+  return rep;
+}
+
+const char* unitOf(const std::string& key) {
+  for (const QuantityDef& q : kQuantities)
+    if (key == q.key) return q.unit;
+  if (key == "initial_saturation_stress") return "mg/d^2";
+  return "1";
 }
 
 json Runner::runSetting(const Setting& s) {
@@ -272,80 +420,75 @@ json Runner::runSetting(const Setting& s) {
                 {"relax_threshold", quantity(c.sweep.relax_threshold, "mgd")}};
   e["packing_seconds"] = quantity(s.packingSeconds, "s");
   e["packing_shared"] = s.packingShared;
-  // Identical settings (the base value of each sweep) run once.
-  std::ostringstream key;
-  key.precision(17);
-  key << modelKey(c) << ' ' << c.model.skin << ' ' << c.packing.n << ' ' << c.packing.radius << ' '
-      << c.packing.settle_threshold << ' ' << c.sweep.speeds[0] << ' ' << c.sweep.move_distance << ' '
-      << c.packing.seed << ' ' << s.packingName;
-  auto hit = cache_.find(key.str());
-  if (hit != cache_.end()) {
-    json r = hit->second;
-    for (const char* k : {"sweep", "value", "unit", "tag", "packing_seconds", "packing_shared"}) r[k] = e[k];
-    r["same_run_as"] = hit->second["tag"];
-    return r;
-  }
-  checkStop();
-  std::fprintf(stderr, "tradeoff: %s = %s ...\n", s.sweep.c_str(), num(s.value).c_str());
-  try {
-    const auto t0 = Clock::now();
-    int64_t steps = 0;
-    EngineState start = *s.packing;
-    if (s.resettle) {
-      // The packing was made stiffer: let it find the overlaps of this model first.
-      Simulation sim(sceneFor(c));
-      sim.setMaxOverlapAllowed(c.model.max_overlap);
-      sim.loadState(start);
-      NumericalError err;
-      const double t = sim.time();
-      const bool ok = settle(sim, c.packing.settle_threshold, c.packing.settle_max_time,
-                             std::max<int64_t>(1, std::llround(0.2 / c.model.dt)), &err);
-      if (!ok && sim.time() - t < c.packing.settle_max_time) throw NumericalFailure("resettle: " + err.message());
-      e["resettle"] = {{"settled", ok}, {"time", quantity(sim.time() - t, "tau")}};
-      steps += std::llround((sim.time() - t) / c.model.dt) * static_cast<int64_t>(sim.particles().size());
-      start = restartedAtZero(sim.saveState());
+  const std::string key = settingKey(s);
+  auto first = firstTag_.find(key + " " + std::to_string(s.firstNudge));
+  if (first != firstTag_.end()) e["same_run_as"] = first->second;  // the base value of a sweep
+  else firstTag_[key + " " + std::to_string(s.firstNudge)] = s.tag;
+
+  // The replicas, each run once (or taken from an interrupted session).
+  json reps = json::array();
+  for (int k = 0; k < s.replicas; ++k) {
+    const int nudge = s.firstNudge + k;
+    const std::string rkey = key + " nudge " + std::to_string(nudge);
+    auto hit = done_.find(rkey);
+    json rep;
+    if (hit != done_.end()) {
+      rep = hit->second;
+    } else {
+      checkStop();
+      rep = runReplica(s, nudge, s.tag + (s.replicas > 1 ? "_r" + std::to_string(k) : ""));
+      rep["key"] = rkey;
+      done_[rkey] = rep;
     }
-    const WallRunResult w =
-        runWall(c, start, c.sweep.speeds[0], o_.outDir + "/runs", s.tag, sub(s.sweep + "=" + num(s.value)));
-    const double secs = since(t0);
-    steps += w.particleSteps;
-    e["status"] = "ok";
-    e["wall_seconds"] = quantity(secs, "s");
-    e["particle_steps"] = steps;
-    e["particle_steps_per_second"] = quantity(steps / std::max(secs, 1e-9), "1/s");
-    e["relaxed_to_threshold"] = w.run.at("relaxed_to_threshold");
-    e["relax_time"] = w.run.at("relax_time");
-    const json& sum = w.summary;
-    auto val = [&](const char* k) {
-      const json& q = sum.at(k).at("value");
-      return q.is_null() ? kNaN : q.get<double>();
-    };
-    double maxOverlap = 0;
-    for (const json& snap : w.run.at("snapshots")) {
-      const json& q = snap.at("max_overlap").at("value");
-      if (!q.is_null()) maxOverlap = std::max(maxOverlap, q.get<double>());
-    }
-    json& r = e["results"];
-    r["saturation_stress"] = quantity(val("final_saturation_stress"), "mg/d^2");
-    r["min_saturation_stress"] = quantity(val("min_saturation_stress"), "mg/d^2");
-    r["janssen_l"] = quantity(val("final_l"), "d");
-    r["kappa"] = quantity(val("final_kappa"), "1");
-    r["height_change_percent"] = quantity(val("height_change_percent"), "%");
-    r["max_overlap"] = quantity(maxOverlap, "d");
-    const Restitution e = restitutionFor(c);
-    r["restitution"] = quantity(e.mean, "1");
-    // A single impact's restitution depends on where within a step it begins: the spread over
-    // 16 phases is what one collision may get.
-    r["restitution_phase_range"] = quantities(std::vector<double>{e.min, e.max}, "1");
-    r["energy_drift"] = quantity(driftFor(c, *s.packing), "1");
-    r["initial_saturation_stress"] = quantity(val("initial_saturation_stress"), "mg/d^2");
-    r["final_apparent_mass"] = quantity(val("final_apparent_mass"), "1");
-  } catch (const NumericalFailure& f) {
-    e["status"] = std::string("numerical failure: ") + f.what();
-  } catch (const StudyError& f) {
-    e["status"] = std::string("failed: ") + f.what();
+    reps.push_back(rep);
   }
-  cache_[key.str()] = e;
+  e["replicas"] = reps;
+
+  std::string status = "ok";
+  for (const json& r : reps)
+    if (r["status"] != "ok") { status = r["status"]; break; }
+  e["status"] = status;
+  if (status != "ok") return e;
+  double secs = 0;
+  int64_t steps = 0;
+  for (const json& r : reps) {
+    secs += r["wall_seconds"].get<double>();
+    steps += r["particle_steps"].get<int64_t>();
+  }
+  const double m = static_cast<double>(reps.size());
+  e["wall_seconds"] = quantity(secs / m, "s");  // per run: what one run of this setting costs
+  e["particle_steps"] = static_cast<int64_t>(std::llround(steps / m));
+  e["particle_steps_per_second"] = quantity(steps / std::max(secs, 1e-9), "1/s");
+  e["relaxed_to_threshold"] = reps[0]["relaxed_to_threshold"];
+  // The mean over replicas, and its standard error where there are several.
+  json& res = e["results"];
+  json& sem = e["results_sem"];
+  for (auto it = reps[0]["results"].begin(); it != reps[0]["results"].end(); ++it) {
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    for (const json& r : reps) {
+      const json& v = r["results"][it.key()];
+      if (v.is_null()) continue;
+      sum += v.get<double>();
+      sum2 += v.get<double>() * v.get<double>();
+      ++n;
+    }
+    // A quantity is only as good as its worst replica: one that failed to fit voids the mean.
+    const double mean = n == static_cast<int>(reps.size()) ? sum / n : kNaN;
+    res[it.key()] = quantity(mean, unitOf(it.key()));
+    sem[it.key()] = numberOrNull(n > 1 && std::isfinite(mean)
+                                     ? std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) / n)
+                                     : kNaN);
+  }
+  // Properties of the model and dt alone: measured once, without chaos.
+  const Restitution r = restitutionFor(c);
+  res["restitution"] = quantity(r.mean, "1");
+  // A single impact's restitution depends on where within a step it begins: the spread over
+  // 16 phases is what one collision may get.
+  res["restitution_phase_range"] = quantities(std::vector<double>{r.min, r.max}, "1");
+  res["energy_drift"] = quantity(driftFor(c, *s.packing), "1");
+  sem["restitution"] = 0;
+  sem["energy_drift"] = 0;
   return e;
 }
 
@@ -354,20 +497,40 @@ void Runner::add(json entry) {
   write(false);
 }
 
-double valueOf(const json& run, const char* key) {
-  if (!run.contains("results") || !run["results"].contains(key)) return kNaN;
-  const json& v = run["results"][key]["value"];
-  return v.is_null() ? kNaN : v.get<double>();
-}
-
-double normalised(const json& run, const QuantityDef& q, bool bySize) {
-  double v = valueOf(run, q.key);
+double normalised(const json& run, const QuantityDef& q, bool bySize, double v) {
   if (bySize && q.perR) v /= run["scene"]["radius"]["value"].get<double>();
   return v;
 }
 
-// Errors of every run relative to the reference of its sweep (and of the replicas relative to
-// the base run).
+double semOf(const json& run, const char* key) {
+  if (!run.contains("results_sem") || !run["results_sem"].contains(key) || run["results_sem"][key].is_null()) return kNaN;
+  return run["results_sem"][key].get<double>();
+}
+
+// The standard error of the mean difference between paired replicas (same nudge index) of two
+// runs; NaN unless both have the same, several, nudges and every value.
+double pairedSem(const json& a, const json& b, const QuantityDef& q, bool bySize) {
+  if (q.model || !a.contains("replicas") || !b.contains("replicas")) return kNaN;
+  const json& ra = a["replicas"];
+  const json& rb = b["replicas"];
+  if (ra.size() != rb.size() || ra.size() < 2) return kNaN;
+  std::vector<double> d;
+  for (size_t k = 0; k < ra.size(); ++k) {
+    if (ra[k].value("nudge", -1) != rb[k].value("nudge", -2)) return kNaN;
+    if (!ra[k].contains("results") || !rb[k].contains("results")) return kNaN;
+    const json& x = ra[k]["results"].value(q.key, json());
+    const json& y = rb[k]["results"].value(q.key, json());
+    if (!x.is_number() || !y.is_number()) return kNaN;
+    d.push_back(normalised(a, q, bySize, x.get<double>()) - normalised(b, q, bySize, y.get<double>()));
+  }
+  double mean = 0, var = 0;
+  for (double x : d) mean += x / d.size();
+  for (double x : d) var += (x - mean) * (x - mean) / (d.size() - 1);
+  return std::sqrt(var / d.size());
+}
+
+// Errors of every run relative to the reference of its sweep (the replicas' relative to the
+// base run), and their one-sigma uncertainty from the replicas' standard errors.
 void fillErrors(json& runs) {
   for (json& r : runs) {
     const std::string sweep = r["sweep"];
@@ -375,11 +538,13 @@ void fillErrors(json& runs) {
     for (const json& c : runs)
       if (sweep == "replica" ? c.value("is_base", false) : (c["sweep"] == sweep && c.value("reference", false)))
         ref = &c;
-    json err = json::object();
+    json err = json::object(), unc = json::object();
     if (ref && r["status"] == "ok" && (*ref)["status"] == "ok") {
       const bool bySize = sweep == "size";
+      const bool self = (*ref)["tag"] == r["tag"] || (*ref)["tag"] == r.value("same_run_as", json("")) ||
+                        r["tag"] == ref->value("same_run_as", json(""));
       for (const QuantityDef& q : kQuantities) {
-        const double v = normalised(r, q, bySize), v0 = normalised(*ref, q, bySize);
+        const double v = normalised(r, q, bySize, valueOf(r, q.key)), v0 = normalised(*ref, q, bySize, valueOf(*ref, q.key));
         double e = q.raw ? std::fabs(v) : std::fabs(v - v0) / std::fabs(v0);
         if (std::string(q.key) == "restitution" && r["results"].contains("restitution_phase_range")) {
           // What one impact may get: the worst phase, against the reference's mean.
@@ -387,11 +552,40 @@ void fillErrors(json& runs) {
           if (!range[0].is_null() && !range[1].is_null())
             e = std::max(std::fabs(range[0].get<double>() - v0), std::fabs(range[1].get<double>() - v0)) / std::fabs(v0);
         }
-        err[q.key] = std::isfinite(e) ? json(e) : json(nullptr);
+        err[q.key] = numberOrNull(e);
+        const double s = normalised(r, q, bySize, semOf(r, q.key)), s0 = normalised(*ref, q, bySize, semOf(*ref, q.key));
+        double u = q.raw ? s : (self ? 0.0 : std::sqrt(s * s + s0 * s0) / std::fabs(v0));
+        // Replicas with the same nudges are pairs: the spread of their differences is what the
+        // comparison is uncertain by (zero where a setting changes nothing, such as the skin).
+        const double paired = q.raw || self ? kNaN : pairedSem(r, *ref, q, bySize);
+        if (std::isfinite(paired)) u = paired / std::fabs(v0);
+        if (q.model) u = 0;
+        unc[q.key] = numberOrNull(u);
       }
     }
     r["errors"] = err;
+    r["error_uncertainty"] = unc;
     r["errors_relative_to"] = ref ? (*ref)["tag"] : json(nullptr);
+  }
+}
+
+// Single runs (replicas = 1) have no standard error: their uncertainty is the noise of one run,
+// the root mean square of the nudged replicas' errors (plus another seed's for the size sweep,
+// whose runs come from different pours). The reference itself stays exact.
+void noiseUncertainty(json& runs, const json& floor) {
+  for (json& r : runs) {
+    if (r["sweep"] == "replica" || !r.contains("errors") || r["errors"].empty()) continue;
+    const bool self = r.value("reference", false) || r["errors_relative_to"] == r.value("same_run_as", json(""));
+    for (const QuantityDef& q : kQuantities) {
+      if (q.model || r["errors"][q.key].is_null()) continue;
+      double u = floor["nudged_rms"].value(q.key, kNaN);
+      if (r["sweep"] == "size" && floor.contains("seed+1") && floor["seed+1"].contains(q.key) &&
+          !floor["seed+1"][q.key].is_null()) {
+        const double sd = floor["seed+1"][q.key].get<double>();
+        u = std::sqrt(u * u + sd * sd);
+      }
+      r["error_uncertainty"][q.key] = self ? json(0.0) : numberOrNull(u);
+    }
   }
 }
 
@@ -421,9 +615,17 @@ json paretoFronts(const json& runs) {
 
 json Runner::assemble(bool complete) const {
   json out;
+  out["schema_version"] = 1;
   out["study"] = "tradeoff";
+  out["preset"] = cfg_.preset;
+  out["config"] = cfgJson_;
   out["complete"] = complete;
-  out["machine"] = {{"hardware_threads", std::thread::hardware_concurrency()}, {"threads", base_.threads}};
+  const double secs = secondsBefore_ + since(t0_);
+  out["provenance"] = {{"version", opt_.provenance.version}, {"commit", opt_.provenance.commit},
+                       {"build_type", opt_.provenance.buildType}, {"threads", cfg_.threads},
+                       {"start_time", startTime_}, {"end_time", isoNow()},
+                       {"wall_seconds", quantity(secs, "s")}, {"resumes", resumes_}};
+  out["machine"] = {{"hardware_threads", std::thread::hardware_concurrency()}, {"threads", cfg_.threads}};
   const StudyConfig c = baseConfig();
   out["base"] = {{"n", c.packing.n},
                  {"radius", quantity(c.packing.radius, "d")},
@@ -431,43 +633,65 @@ json Runner::assemble(bool complete) const {
                  {"kn", quantity(c.model.contact.kn, "mg/d")},
                  {"gamma_n", quantity(c.model.contact.gamma_n, "sqrt(g/d)")},
                  {"skin", quantity(c.model.skin, "d")},
-                 {"wall_speed", quantity(o_.wallSpeed, "d/tau")},
-                 {"move_distance", quantity(o_.moveDistance, "d")},
-                 {"settle_threshold", quantity(o_.settleThreshold, "mgd")},
-                 {"relax_max_time", quantity(o_.relaxMaxTime, "tau")},
+                 {"wall_speed", quantity(t_.wall_speed, "d/tau")},
+                 {"move_distance", quantity(t_.move_distance, "d")},
+                 {"settle_threshold", quantity(t_.settle_threshold, "mgd")},
+                 {"relax_max_time", quantity(t_.relax_max_time, "tau")},
+                 {"replicas", t_.replicas},
                  {"seed", c.packing.seed}};
   json qs = json::array();
   for (const QuantityDef& q : kQuantities)
     qs.push_back({{"key", q.key}, {"unit", q.unit}, {"label", q.label},
-                  {"error", q.raw ? "the value itself" : "|x - x_ref| / |x_ref|"},
+                  {"error", q.raw ? "the value itself" : "|x - x_ref| / |x_ref|, x the mean over replicas"},
                   {"divided_by_R_in_size_sweep", q.perR}});
   out["quantities"] = qs;
-  out["cost"] = "wall_seconds: the wall movement and relaxation (and the re-settling of a softer model); "
-                "packing_seconds: the pour that made its packing (shared packings are made once); "
-                "particle-steps count every particle, mobile and base";
+  out["cost"] = "wall_seconds: one run (the mean over replicas) of the wall movement and relaxation (and the "
+                "re-settling of a softer model); packing_seconds: the pour that made its packing (shared "
+                "packings are made once); particle-steps count every particle, mobile and base";
   out["packings"] = packings_;
   json runs = runs_;
   fillErrors(runs);
-  out["runs"] = runs;
-  // Per replica, and the largest over the nudged ones, which the recommendations use.
-  json floor = json::object(), nudgedMax = json::object();
+  // The noise of one run: per nudged replica of the base (replicas = 1), or from the base
+  // setting's own replicas; "nudged_max" is the largest single-run error, "nudged_rms" its rms.
+  json floor = json::object(), nudgedMax = json::object(), nudgedRms = json::object();
+  std::map<std::string, std::pair<double, int>> sq;
+  auto note = [&](const char* key, double e) {
+    if (!std::isfinite(e)) return;
+    nudgedMax[key] = std::max(nudgedMax.value(key, 0.0), e);
+    sq[key].first += e * e;
+    sq[key].second += 1;
+  };
   for (const json& r : runs) {
-    if (r["sweep"] != "replica") continue;
-    floor[r["tag"].get<std::string>()] = r["errors"];
-    if (r["tag"].get<std::string>().find("nudged") == std::string::npos) continue;
-    for (const QuantityDef& q : kQuantities)
-      if (!q.model && r["errors"].contains(q.key) && !r["errors"][q.key].is_null())
-        nudgedMax[q.key] = std::max(nudgedMax.value(q.key, 0.0), r["errors"][q.key].get<double>());
+    if (r["sweep"] == "replica") {
+      floor[r["tag"].get<std::string>()] = r["errors"];
+      if (r["tag"].get<std::string>().find("nudged") == std::string::npos) continue;
+      for (const QuantityDef& q : kQuantities)
+        if (!q.model && r["errors"].contains(q.key) && !r["errors"][q.key].is_null())
+          note(q.key, r["errors"][q.key].get<double>());
+    } else if (r.value("is_base", false) && r["status"] == "ok" && r["replicas"].size() > 1) {
+      const json& reps = r["replicas"];
+      for (const QuantityDef& q : kQuantities) {
+        if (q.model || reps[0]["results"][q.key].is_null()) continue;
+        const double x0 = reps[0]["results"][q.key].get<double>();
+        for (size_t k = 1; k < reps.size(); ++k)
+          if (!reps[k]["results"][q.key].is_null())
+            note(q.key, std::fabs(reps[k]["results"][q.key].get<double>() - x0) / std::fabs(x0));
+      }
+    }
   }
+  for (const auto& [key, v] : sq) nudgedRms[key] = std::sqrt(v.first / v.second);
   floor["nudged_max"] = nudgedMax;
+  floor["nudged_rms"] = nudgedRms;
+  if (t_.replicas == 1) noiseUncertainty(runs, floor);
+  out["runs"] = runs;
   out["noise_floor"] = floor;
   out["pareto"] = paretoFronts(runs);
-  out["recommendations"] = tradeoffRecommendations(out, o_.tolerances);
+  out["recommendations"] = tradeoffRecommendations(out, t_.tolerances);
   return out;
 }
 
 void Runner::write(bool complete) const {
-  writeFileAtomic(o_.outDir + "/tradeoff.json", assemble(complete).dump(2) + "\n");
+  writeFileAtomic(opt_.outDir + "/result.json", assemble(complete).dump(1) + "\n");
 }
 
 std::vector<double> withValue(std::vector<double> v, double x) {
@@ -477,32 +701,25 @@ std::vector<double> withValue(std::vector<double> v, double x) {
 
 json Runner::run() {
   const StudyConfig c0 = baseConfig();
-  auto packingEntry = [&](const std::string& name, const PourResult& p, double extraSeconds) {
-    packings_.push_back({{"name", name},
-                         {"particles", p.state.particles.size()},
-                         {"pour_time", quantity(p.pourTime, "tau")},
-                         {"settle_time", quantity(p.settleTime, "tau")},
-                         {"wall_seconds", quantity(p.wallSeconds + extraSeconds, "s")},
-                         {"particle_steps_per_second", quantity(p.particleSteps / std::max(p.wallSeconds, 1e-9), "1/s")}});
-  };
 
   // The base packing, poured to the loosest threshold of the settle sweep and settled on to each
   // tighter one; the state at the base threshold is the base packing.
-  std::vector<double> thresholds = withValue(o_.settleThresholds, o_.settleThreshold);
+  std::vector<double> thresholds = withValue(t_.settle_thresholds, t_.settle_threshold);
   std::sort(thresholds.begin(), thresholds.end(), std::greater<double>());
   StudyConfig pc = c0;
   pc.packing.settle_threshold = thresholds.front();
-  std::fprintf(stderr, "tradeoff: pouring the base packing (N = %d, R = %g d)...\n", pc.packing.n, pc.packing.radius);
-  const PourResult pour = pourPacking(pc, sub("pour"));
+  std::fprintf(stderr, "tradeoff: the base packing (N = %d, R = %g d)...\n", pc.packing.n, pc.packing.radius);
+  json info;
+  double pourSeconds = 0;
   std::map<double, EngineState> byThreshold;
   std::map<double, double> secondsTo;
-  byThreshold[thresholds.front()] = pour.state;
-  secondsTo[thresholds.front()] = pour.wallSeconds;
+  byThreshold[thresholds.front()] = packingFor(pc, "base", &info, &pourSeconds);
+  secondsTo[thresholds.front()] = pourSeconds;
   {
     Simulation sim(sceneFor(pc));
     sim.setMaxOverlapAllowed(pc.model.max_overlap);
-    sim.loadState(pour.state);
-    double secs = pour.wallSeconds;
+    sim.loadState(byThreshold[thresholds.front()]);
+    double secs = pourSeconds;
     for (size_t k = 1; k < thresholds.size(); ++k) {
       const auto t0 = Clock::now();
       NumericalError err;
@@ -515,8 +732,10 @@ json Runner::run() {
       secondsTo[thresholds[k]] = secs;
     }
   }
-  const EngineState& basePacking = byThreshold.at(o_.settleThreshold);
-  packingEntry("base", pour, secondsTo.at(o_.settleThreshold) - pour.wallSeconds);
+  info["settled_on_to"] = quantity(t_.settle_threshold, "mgd");
+  info["settle_seconds"] = quantity(secondsTo.at(t_.settle_threshold) - pourSeconds, "s");
+  packings_.push_back(info);
+  const EngineState& basePacking = byThreshold.at(t_.settle_threshold);
 
   auto setting = [&](const std::string& sweep, double value, const StudyConfig& cfg, const EngineState* packing,
                      const std::string& packingName = "base") {
@@ -526,7 +745,8 @@ json Runner::run() {
     s.cfg = cfg;
     s.packing = packing;
     s.packingName = packingName;
-    s.packingSeconds = secondsTo.at(o_.settleThreshold);
+    s.packingSeconds = secondsTo.at(t_.settle_threshold);
+    s.replicas = t_.replicas;
     s.tag = sweep + "_" + num(value);
     return s;
   };
@@ -547,16 +767,16 @@ json Runner::run() {
     record(s, false, true);
   }
 
-  if (!o_.dts.empty()) {
-    const std::vector<double> v = withValue(o_.dts, c0.model.dt);
+  if (!t_.dts.empty()) {
+    const std::vector<double> v = withValue(t_.dts, c0.model.dt);
     for (double dt : v) {
       StudyConfig c = c0;
       c.model.dt = dt;
       record(setting("dt", dt, c, &basePacking), dt == refOf(v, true), false);
     }
   }
-  if (!o_.kns.empty()) {
-    const std::vector<double> v = withValue(o_.kns, c0.model.contact.kn);
+  if (!t_.kns.empty()) {
+    const std::vector<double> v = withValue(t_.kns, c0.model.contact.kn);
     for (double kn : v) {
       StudyConfig c = c0;
       const double f = kn / c0.model.contact.kn;
@@ -570,8 +790,8 @@ json Runner::run() {
       record(s, kn == refOf(v, false), false);
     }
   }
-  if (!o_.skins.empty()) {
-    const std::vector<double> v = withValue(o_.skins, c0.model.skin);
+  if (!t_.skins.empty()) {
+    const std::vector<double> v = withValue(t_.skins, c0.model.skin);
     for (double skin : v) {
       StudyConfig c = c0;
       c.model.skin = skin;
@@ -579,41 +799,40 @@ json Runner::run() {
       record(setting("skin", skin, c, &basePacking), skin == c0.model.skin, false);
     }
   }
-  if (!o_.settleThresholds.empty()) {
+  if (!t_.settle_thresholds.empty()) {
     for (double t : thresholds) {
       StudyConfig c = c0;
       c.packing.settle_threshold = t;
       c.sweep.relax_threshold = t;
       Setting s = setting("settle_threshold", t, c, &byThreshold.at(t),
-                          t == o_.settleThreshold ? "base" : "settled_to_" + num(t));
+                          t == t_.settle_threshold ? "base" : "settled_to_" + num(t));
       s.packingSeconds = secondsTo.at(t);
-      s.packingShared = t == o_.settleThreshold;
+      s.packingShared = t == t_.settle_threshold;
       record(s, t == thresholds.back(), false);
     }
   }
-  // Packings of other sizes, poured as they are needed and kept until the sweep is done.
+  // Packings of other sizes, from the cache or poured as they are needed.
   std::map<int, EngineState> sized;
-  if (!o_.sizes.empty()) {
-    std::vector<int> v = o_.sizes;
-    if (std::find(v.begin(), v.end(), o_.n) == v.end()) v.push_back(o_.n);
+  if (!t_.sizes.empty()) {
+    std::vector<int> v = t_.sizes;
+    if (std::find(v.begin(), v.end(), t_.n) == v.end()) v.push_back(t_.n);
     const int nRef = *std::max_element(v.begin(), v.end());
     for (int n : v) {
       StudyConfig c = c0;
       c.packing.n = n;
-      c.packing.radius = o_.radius * std::cbrt(static_cast<double>(n) / o_.n);
+      c.packing.radius = t_.radius * std::cbrt(static_cast<double>(n) / t_.n);
       const EngineState* packing = &basePacking;
       std::string packingName = "base";
-      double packSecs = secondsTo.at(o_.settleThreshold);
-      if (n != o_.n) {
+      double packSecs = secondsTo.at(t_.settle_threshold);
+      if (n != t_.n) {
         checkStop();
-        std::fprintf(stderr, "tradeoff: pouring N = %d, R = %.3g d...\n", n, c.packing.radius);
+        std::fprintf(stderr, "tradeoff: packing N = %d, R = %.3g d...\n", n, c.packing.radius);
         try {
-          const PourResult p = pourPacking(c, sub("pour N=" + std::to_string(n)));
-          packingEntry("size_" + std::to_string(n), p, 0);
-          sized[n] = p.state;
+          json pinfo;
+          sized[n] = packingFor(c, "size_" + std::to_string(n), &pinfo, &packSecs);
+          packings_.push_back(pinfo);
           packing = &sized[n];
           packingName = "size_" + std::to_string(n);
-          packSecs = p.wallSeconds;
         } catch (const StudyError& e) {
           add({{"sweep", "size"}, {"value", n}, {"tag", "size_" + std::to_string(n)}, {"reference", n == nRef},
                {"status", std::string("packing failed: ") + e.what()}});
@@ -622,89 +841,100 @@ json Runner::run() {
       }
       Setting s = setting("size", n, c, packing, packingName);
       s.packingSeconds = packSecs;
-      s.packingShared = n == o_.n;
+      s.packingShared = n == t_.n;
       record(s, n == nRef, false);
     }
   }
-  if (!o_.speeds.empty()) {
-    const std::vector<double> v = withValue(o_.speeds, o_.wallSpeed);
+  if (!t_.speeds.empty()) {
+    const std::vector<double> v = withValue(t_.speeds, t_.wall_speed);
     for (double sp : v) {
       StudyConfig c = c0;
       c.sweep.speeds = {sp};
       record(setting("wall_speed", sp, c, &basePacking), sp == refOf(v, true), false);
     }
   }
-  for (int k = 0; k < o_.perturbedReplicas; ++k) {
-    // The same packing with every mobile grain moved by ~1e-9 d: what chaos alone does.
-    EngineState nudged = basePacking;
-    std::mt19937_64 rng(7 + k);
-    std::uniform_real_distribution<double> u(-1e-9, 1e-9);
-    for (size_t i = 0; i < nudged.particles.size(); ++i)
-      if (!nudged.particles.immobile[i]) nudged.particles.pos[i] += Vec3{u(rng), u(rng), u(rng)};
-    Setting s = setting("replica", k, c0, &nudged, "nudged_" + std::to_string(k));
-    s.tag = "replica_nudged_1e-9_" + std::to_string(k + 1);
-    record(s, false, false);
+  // With one run a setting, the noise of a run is measured apart: the base setting again from
+  // nudged packings (with several, each setting's replicas measure it).
+  if (t_.replicas == 1) {
+    for (int k = 1; k <= t_.noise_replicas; ++k) {
+      Setting s = setting("replica", k, c0, &basePacking);
+      s.firstNudge = k;
+      s.replicas = 1;
+      s.tag = "replica_nudged_1e-9_" + std::to_string(k);
+      record(s, false, false);
+    }
   }
   EngineState reseeded;
-  if (o_.seedReplica) {
+  if (t_.seed_replica) {
     checkStop();
     StudyConfig c = c0;
     c.packing.seed = c0.packing.seed + 1;
-    std::fprintf(stderr, "tradeoff: pouring the seed replica...\n");
+    std::fprintf(stderr, "tradeoff: the seed replica's packing...\n");
     try {
-      const PourResult p = pourPacking(c, sub("pour seed+1"));
-      packingEntry("seed_replica", p, 0);
-      reseeded = p.state;
+      json pinfo;
+      double secs = 0;
+      reseeded = packingFor(c, "seed+1", &pinfo, &secs);
+      packings_.push_back(pinfo);
       Setting s = setting("replica", -1, c, &reseeded, "seed+1");
-      s.tag = "replica_seed+1";
-      s.packingSeconds = p.wallSeconds;
+      s.tag = "seed+1";
+      s.packingSeconds = secs;
       s.packingShared = false;
+      s.replicas = 1;
       record(s, false, false);
     } catch (const StudyError& e) {
-      add({{"sweep", "replica"}, {"value", -1}, {"tag", "replica_seed+1"}, {"status", std::string("packing failed: ") + e.what()}});
+      add({{"sweep", "replica"}, {"value", -1}, {"tag", "seed+1"}, {"status", std::string("packing failed: ") + e.what()}});
     }
   }
   const json out = assemble(true);
-  writeFileAtomic(o_.outDir + "/tradeoff.json", out.dump(2) + "\n");
+  writeFileAtomic(opt_.outDir + "/result.json", out.dump(1) + "\n");
   return out;
 }
 
 }  // namespace
 
-nlohmann::json runTradeoff(const StudyConfig& base, const TradeoffOptions& options, const RunControl& control) {
-  Runner r(base, options, control);
+nlohmann::json runTradeoff(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& options,
+                           const nlohmann::json* previous) {
+  if (cfg.study != "tradeoff") throw StudyError("runTradeoff: the config is of study " + cfg.study);
+  Runner r(cfg, cfgJson, options, previous);
   return r.run();
 }
+
+nlohmann::json resumeTradeoff(const std::string& outDir, const StudyOptions& options, ResolvedConfig* config) {
+  const std::string path = outDir + "/result.json";
+  json previous;
+  try {
+    previous = json::parse(readFile(path));
+  } catch (const std::exception& e) {
+    throw StateFileError(path + ": cannot be read as a tradeoff result: " + e.what());
+  }
+  if (!previous.is_object() || previous.value("study", "") != "tradeoff" || !previous.contains("config"))
+    throw StateFileError(path + ": not a tradeoff result");
+  if (previous.value("complete", false)) throw StateFileError(path + ": the tradeoff is complete; nothing to resume");
+  ResolvedConfig rc;
+  rc.config = fromJson(previous["config"]);
+  validate(rc.config);
+  rc.json = toJson(rc.config);
+  if (rc.json != previous["config"])
+    throw StateFileError(path + ": its config reads differently in this build; it cannot be resumed");
+  if (config) *config = rc;
+  return runTradeoff(rc.config, rc.json, options, &previous);
+}
+
+// Whether a run meets a tolerance, given its error e and one-sigma uncertainty u: "within" when
+// even e + 2u is inside it, "beyond" when even e - 2u is outside, else the replicas cannot tell.
+enum class Verdict { Within, Beyond, Undecided, NoValue };
 
 std::vector<std::string> tradeoffRecommendations(const nlohmann::json& result, const std::vector<double>& tolerances) {
   std::vector<std::string> lines;
   if (!result.contains("runs")) return lines;
   const json& runs = result["runs"];
-  // The noise of a single run: the same packing nudged by 1e-9 d (what chaos does to any change
-  // of setting), and another seed (what separates two packings; it adds to the size sweep, whose
-  // runs come from different pours).
-  auto floorOf = [&](const char* key, const char* which) {
-    double f = 0;
-    if (!result.contains("noise_floor")) return f;
-    for (auto it = result["noise_floor"].begin(); it != result["noise_floor"].end(); ++it)
-      if (it.key().find(which) != std::string::npos && it.value().contains(key) && !it.value()[key].is_null())
-        f = std::max(f, it.value()[key].get<double>());
-    return f;
-  };
   auto pct = [](double f) { return num(100 * f) + " %"; };
   for (double tol : tolerances) {
     for (const QuantityDef& q : kQuantities) {
-      const double nudged = q.model ? 0.0 : floorOf(q.key, "nudged");
-      const double seeded = q.model ? 0.0 : floorOf(q.key, "seed");
-      const bool resolved = nudged <= tol;
       std::ostringstream line;
       line << "for " << q.label << (q.raw ? " below " : " within ") << num(100 * tol) << " %: ";
-      if (!resolved)
-        line << "NOT RESOLVED by single runs (a 1e-9 d nudge of the packing moves it by up to " << pct(nudged)
-             << ", another seed by " << pct(seeded) << "); at that noise level: ";
-      std::vector<std::string> parts, beyond;
+      std::vector<std::string> parts;
       for (const SweepDef& sd : kSweeps) {
-        const double limit = std::max(tol, std::string(sd.name) == "size" ? std::max(nudged, seeded) : nudged);
         // The runs of this sweep from the most accurate value outwards.
         std::vector<const json*> rs;
         for (const json& r : runs)
@@ -714,46 +944,58 @@ std::vector<std::string> tradeoffRecommendations(const nlohmann::json& result, c
           const double x = (*a)["value"].get<double>(), y = (*b)["value"].get<double>();
           return sd.accurateIsSmall ? x < y : x > y;
         });
-        const std::string unit = (*rs.front())["unit"];
+        const std::string unit = (*rs.front()).value("unit", "");
         auto valueText = [&](const json* r) {
           std::string t = num((*r)["value"].get<double>());
-          if (unit != "1") t += " " + unit;
+          if (unit != "1" && !unit.empty()) t += " " + unit;
           return t;
         };
-        auto errorOf = [&](const json* r) {
-          const json& e = (*r)["errors"];
-          return (*r)["status"] == "ok" && e.contains(q.key) && !e[q.key].is_null() ? e[q.key].get<double>() : kNaN;
+        auto field = [&](const json* r, const char* what) {
+          if ((*r)["status"] != "ok" || !r->contains(what)) return kNaN;
+          const json& e = (*r)[what];
+          return e.contains(q.key) && !e[q.key].is_null() ? e[q.key].get<double>() : kNaN;
         };
-        // Walk outwards while every run so far meets the limit.
-        const json* last = nullptr;
-        bool allOk = true;
-        for (const json* r : rs) {
-          if (!(errorOf(r) <= limit)) { allOk = false; break; }
-          last = r;
-        }
-        for (const json* r : rs)
-          if (!(errorOf(r) <= limit))
-            beyond.push_back(std::string(sd.phrase) + " = " + valueText(r) + ": " +
-                             (std::isfinite(errorOf(r)) ? pct(errorOf(r)) : std::string((*r)["status"])));
+        auto verdict = [&](const json* r) {
+          const double e = field(r, "errors"), u = std::isfinite(field(r, "error_uncertainty")) ? field(r, "error_uncertainty") : 0.0;
+          if (!std::isfinite(e)) return Verdict::NoValue;
+          if (e + 2 * u <= tol) return Verdict::Within;
+          if (e - 2 * u > tol) return Verdict::Beyond;
+          return Verdict::Undecided;
+        };
+        auto describe = [&](const json* r) {
+          const double e = field(r, "errors"), u = field(r, "error_uncertainty");
+          std::string t = std::string(sd.phrase) + " = " + valueText(r) + " is ";
+          if (!std::isfinite(e)) return t + ((*r)["status"] == "ok" ? std::string("without a value") : std::string((*r)["status"]));
+          t += "off by " + pct(e);
+          if (std::isfinite(u) && u > 0) t += " +- " + pct(2 * u);
+          return t;
+        };
         const json* ref = nullptr;
         for (const json* r : rs)
           if ((*r).value("reference", false)) ref = r;
-        const bool refHasValue = ref && (*ref)["status"] == "ok" && (*ref)["results"].contains(q.key) &&
-                                 !(*ref)["results"][q.key]["value"].is_null();
         std::string p = sd.phrase;
-        if (!refHasValue) p += ": no value at the reference";
-        else if (!last) p += ": none of the grid";
-        else if (allOk) p += ": any of the grid (" + valueText(rs.front()) + " .. " + valueText(rs.back()) + ")";
+        if (!ref || verdict(ref) == Verdict::NoValue) {
+          parts.push_back(p + ": no value at the reference");
+          continue;
+        }
+        // Walk outwards while every run so far is surely within the tolerance.
+        const json* last = nullptr;
+        const json* next = nullptr;
+        for (const json* r : rs) {
+          if (verdict(r) != Verdict::Within) { next = r; break; }
+          last = r;
+        }
+        if (!last) p += ": not even the reference is resolved";
+        else if (!next) p += ": any of the grid (" + valueText(rs.front()) + " .. " + valueText(rs.back()) + ")";
         else if (last == rs.front()) p += ": only the reference " + valueText(last);
         else p += std::string(sd.accurateIsSmall ? " at most " : " at least ") + valueText(last);
+        if (next) {
+          const Verdict v = verdict(next);
+          p += " (" + describe(next) + (v == Verdict::Undecided ? ": undecided at this precision" : "") + ")";
+        }
         parts.push_back(p);
       }
       for (size_t k = 0; k < parts.size(); ++k) line << (k ? ", " : "") << parts[k];
-      if (!resolved) {
-        line << "; beyond the noise: ";
-        if (beyond.empty()) line << "no setting of the grid";
-        for (size_t k = 0; k < beyond.size(); ++k) line << (k ? ", " : "") << beyond[k];
-      }
       lines.push_back(line.str());
     }
   }

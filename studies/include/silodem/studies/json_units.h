@@ -14,4 +14,7 @@ nlohmann::json quantities(const std::vector<T>& values, const std::string& unit)
   return {{"values", values}, {"unit", unit}};
 }
 
+// The time now, UTC, ISO 8601 to the second: how results stamp their start and end.
+std::string isoNow();
+
 }  // namespace silodem::studies

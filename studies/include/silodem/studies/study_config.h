@@ -54,13 +54,41 @@ struct SweepConfig {
   double relax_max_time = 100;               // tau
 };
 
+// The `tradeoff` study (tradeoff.h): one small scene run over a grid of settings, one setting
+// varied at a time from the base. Model, pour and measurement settings of the base come from
+// the rest of the StudyConfig; its sweep section is not used.
+struct TradeoffConfig {
+  int n = 800;                     // mobile grains of the base scene
+  double radius = 4;               // R, d
+  double wall_speed = 0.1;         // d/tau, upward
+  double move_distance = 0.5;      // d
+  double settle_threshold = 1e-7;  // mgd per grain, for the packing and the relaxation
+  double relax_max_time = 20;      // tau
+  // The grids (the base value of each is added where missing). Empty: that sweep is skipped.
+  std::vector<double> dts{2e-5, 5e-5, 1e-4, 2e-4, 4.5e-4, 1e-3};
+  std::vector<double> kns{2e5, 2e4, 2e3};
+  std::vector<double> skins{0.1, 0.3, 0.6};
+  std::vector<double> settle_thresholds{1e-5, 1e-6, 1e-7, 1e-8};
+  std::vector<int> sizes{500, 800, 1500};
+  std::vector<double> speeds{1, 0.3, 0.1, 0.03};
+  // Runs per setting, each from its packing nudged by 1e-9 d with another random nudge (the
+  // first un-nudged): the mean is compared, and the spread says how well the error is known.
+  int replicas = 1;
+  // Extra runs of the base setting from nudged packings, to measure the noise of one run when
+  // replicas = 1 (with replicas > 1 the replicas of each setting measure it).
+  int noise_replicas = 3;
+  bool seed_replica = true;        // the base run from a pour with packing.seed + 1
+  std::vector<double> tolerances{0.05, 0.01};  // relative errors recommendations are made for
+};
+
 struct StudyConfig {
-  std::string study = "upward-sweep";  // pour | upward-sweep | downward-sweep
+  std::string study = "upward-sweep";  // pour | upward-sweep | downward-sweep | tradeoff
   std::string preset = "quick";
   ModelConfig model;
   PackingConfig packing;
   MeasureConfig measure;
   SweepConfig sweep;
+  TradeoffConfig tradeoff;  // only for study "tradeoff" (and only then in its JSON)
   int threads = 2;
   double checkpoint_interval = 120;  // s of wall time between checkpoints
   double progress_interval = 2;      // s between progress lines

@@ -1,12 +1,17 @@
 #pragma once
 // The `tradeoff` study: what accuracy each numerical or physical setting buys, and at what cost.
 // One small scene (a poured packing, a short upward wall movement, relaxation) is run over a
-// grid of settings, one setting varied at a time from a base; each run reports its cost (wall
-// seconds, particle-steps per second) and its headline results, and the error of those relative
-// to the most accurate setting of that sweep. Replicas of the base run measure the noise floor
-// below which an error means nothing: the same packing nudged by 1e-9 d (the chaos of the grain
-// dynamics; the largest of a few nudges), and a second pour with another seed (the spread
-// between packings). The restitution's error is that of the worst of 16 impact phases.
+// grid of settings (TradeoffConfig), one setting varied at a time from a base; each run reports
+// its cost (wall seconds, particle-steps per second) and its headline results, and the error of
+// those relative to the most accurate setting of that sweep.
+//
+// Noise: the grain dynamics are chaotic, so one run of a setting is one sample. Each setting is
+// run `replicas` times from its packing nudged by 1e-9 d (a different nudge each time, the
+// first none); results are the replica means, and each error carries a one-sigma uncertainty
+// from the standard errors. With replicas = 1 the uncertainty is the noise of a single run,
+// measured from `noise_replicas` nudged runs of the base (and a second seed for the size
+// sweep). A recommendation counts a setting as within a tolerance only when its error plus
+// twice its uncertainty is, and says so where the replicas cannot tell.
 //
 // How each sweep is made:
 //   dt         from the base packing; reference: the smallest dt
@@ -18,52 +23,44 @@
 //   size       one pour per N, R = R_0 (N/N_0)^(1/3) (fixed aspect); reference: the largest N;
 //              saturation stress, l and the maximum overlap are compared divided by R
 //   speed      from the base packing, all to the same wall distance; reference: the slowest
+// Restitution (the worst of 16 impact phases) and energy drift are properties of the model and
+// dt, measured apart from the runs and without noise.
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "silodem/studies/run_control.h"
+#include "silodem/studies/config_io.h"
+#include "silodem/studies/study.h"
 #include "silodem/studies/study_config.h"
 
 namespace silodem::studies {
 
-struct TradeoffOptions {
-  std::string outDir;  // tradeoff.json (rewritten atomically after every run) and runs/snapshots/
-  // The base scene. Model, pour, measurement settings and threads come from the StudyConfig.
-  int n = 800;                   // mobile grains
-  double radius = 4;             // R, d
-  double wallSpeed = 0.1;        // d/tau, upward
-  double moveDistance = 0.5;     // d (the saturation stress is near its minimum by 0.3 d)
-  double settleThreshold = 1e-7; // mgd per grain, packing and relaxation
-  double relaxMaxTime = 20;      // tau
-  // The grids (the base value of each is added where missing). Empty: sweep skipped.
-  std::vector<double> dts{2e-5, 5e-5, 1e-4, 2e-4, 4.5e-4, 1e-3};
-  std::vector<double> kns{2e5, 2e4, 2e3};
-  std::vector<double> skins{0.1, 0.3, 0.6};
-  std::vector<double> settleThresholds{1e-5, 1e-6, 1e-7, 1e-8};
-  std::vector<int> sizes{500, 800, 1500};
-  std::vector<double> speeds{1, 0.3, 0.1, 0.03};
-  int perturbedReplicas = 3;     // the base run from the base packing nudged by 1e-9 d, with as
-                                 // many different nudges (one sample of chaos is not a spread)
-  bool seedReplica = true;       // the base run from a pour with packing.seed + 1
-  std::vector<double> tolerances{0.05, 0.01};  // relative errors the recommendations are made for
-};
-
-// Runs the grid and returns the result (also written as outDir/tradeoff.json):
-// {"study": "tradeoff", "complete", "machine": {...}, "base": {...}, "quantities": [...],
-//  "runs": [{"sweep", "value", "unit", "reference", "status", "wall_seconds",
-//            "particle_steps", "particle_steps_per_second", "packing_seconds", "results": {...},
-//            "errors": {...}}, ...],
-//  "noise_floor": {...}, "pareto": {...}, "recommendations": ["for kappa within 5 %: ...", ...]}
+// Runs the grid of cfg.tradeoff and returns the result, also written to
+// options.outDir/result.json (atomically, after every run, "complete": false until the end):
+// {"schema_version", "study": "tradeoff", "preset", "config", "complete", "provenance",
+//  "machine", "base", "quantities": [...], "packings": [...],
+//  "runs": [{"sweep", "value", "unit", "tag", "reference", "status", "wall_seconds",
+//            "particle_steps_per_second", "results", "results_sem", "errors",
+//            "error_uncertainty", "replicas": [...], ...}, ...],
+//  "noise_floor": {...}, "pareto": {...}, "recommendations": ["for kappa ... within 5 %: ...", ...]}
+// Packings come from (and go to) options.packingCache. `previous`: the result.json of an
+// interrupted session of the same config; its finished replica runs are taken as they are.
 // A run that fails numerically is recorded with its status and the grid goes on. Throws
-// StopRequested between runs when control.stopRequested() says so (tradeoff.json then holds the
-// runs done so far, "complete": false).
-nlohmann::json runTradeoff(const StudyConfig& base, const TradeoffOptions& options, const RunControl& control);
+// StopRequested (after writing result.json) when options.control.stopRequested says so.
+nlohmann::json runTradeoff(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& options,
+                           const nlohmann::json* previous = nullptr);
 
-// The recommendation lines for a tradeoff result (its "runs" and "noise_floor"), in the form
-// "for kappa within 5 %: dt at most 2e-4 tau, k_n at least 2e4 mg/d, ...". Exposed so that a
-// stored result can be re-summarised with other tolerances.
+// Continues the interrupted tradeoff in outDir (its result.json, "complete": false). Throws
+// StateFileError when there is none to continue, ConfigError when this build refuses its config.
+// `config`, if given, receives the config it continues.
+nlohmann::json resumeTradeoff(const std::string& outDir, const StudyOptions& options,
+                              ResolvedConfig* config = nullptr);
+
+// The recommendation lines for a tradeoff result (its "runs"), in the form
+// "for kappa after relaxation within 5 %: dt at most 2e-4 tau (dt = 4.5e-4 tau is off by ...),
+// k_n at least 2e4 mg/d, ...". Exposed so that a stored result can be re-summarised with other
+// tolerances.
 std::vector<std::string> tradeoffRecommendations(const nlohmann::json& result, const std::vector<double>& tolerances);
 
 }  // namespace silodem::studies

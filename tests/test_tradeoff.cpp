@@ -1,0 +1,203 @@
+// The tradeoff study end to end on a minimal grid (two dt, two skins, two replicas of each, 300
+// grains): the skin changes nothing at all (errors and their paired uncertainty exactly 0), a
+// larger dt costs restitution and energy accuracy at the rate velocity Verlet predicts, the
+// replicas differ (the chaos they are there to measure), and a tradeoff stopped between runs
+// and resumed ends with the same results as one never stopped.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
+#include "silodem/studies/atomic_file.h"
+#include "silodem/studies/config_io.h"
+#include "silodem/studies/study.h"
+#include "silodem/studies/tradeoff.h"
+
+using namespace silodem::studies;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("silodem-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+StudyConfig minimalGrid() {
+  StudyConfig c = presetConfig("tradeoff", "tiny");
+  TradeoffConfig& t = c.tradeoff;
+  t.dts = {1e-4, 2e-4};
+  t.kns = {};
+  t.skins = {0.3, 0.6};
+  t.settle_thresholds = {};
+  t.sizes = {};
+  t.speeds = {};
+  t.replicas = 2;
+  t.noise_replicas = 0;
+  t.seed_replica = false;
+  c.threads = 1;
+  validate(c);
+  return c;
+}
+
+const json& runTagged(const json& result, const std::string& tag) {
+  for (const json& r : result.at("runs"))
+    if (r.at("tag") == tag) return r;
+  throw std::runtime_error("no run " + tag);
+}
+
+double num(const json& j) { return j.get<double>(); }
+
+// One uninterrupted run of the minimal grid, shared by the tests that only read it.
+class TradeoffGrid : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(tempDir("tradeoff"));
+    const StudyConfig c = minimalGrid();
+    StudyOptions o;
+    o.outDir = (*dir_ / "out").string();
+    o.packingCache = (*dir_ / "packings").string();
+    result_ = new json(runStudy(c, toJson(c), o));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete result_;
+  }
+  static fs::path* dir_;
+  static json* result_;
+};
+fs::path* TradeoffGrid::dir_ = nullptr;
+json* TradeoffGrid::result_ = nullptr;
+
+}  // namespace
+
+TEST_F(TradeoffGrid, WritesACompleteResultWithEveryRun) {
+  const json& r = *result_;
+  EXPECT_TRUE(r.at("complete"));
+  EXPECT_EQ(r.at("study"), "tradeoff");
+  EXPECT_EQ(json::parse(readFile((*dir_ / "out" / "result.json").string())), r);
+  ASSERT_EQ(r.at("runs").size(), 5u);  // base, dt 1e-4 (= base), dt 2e-4, skin 0.3 (= base), skin 0.6
+  for (const json& run : r["runs"]) {
+    EXPECT_EQ(run.at("status"), "ok") << run.at("tag");
+    EXPECT_EQ(run.at("replicas").size(), 2u) << run.at("tag");
+  }
+  EXPECT_EQ(runTagged(r, "dt_0.0001").at("same_run_as"), "base");
+  // 2 tolerances x 8 quantities.
+  EXPECT_EQ(r.at("recommendations").size(), 16u);
+  ASSERT_TRUE(r.at("pareto").contains("kappa"));
+}
+
+TEST_F(TradeoffGrid, TheSkinChangesNothingAtAll) {
+  const json& run = runTagged(*result_, "skin_0.6");
+  ASSERT_EQ(run.at("errors_relative_to"), "skin_0.3");
+  for (const char* q : {"saturation_stress", "min_saturation_stress", "janssen_l", "kappa", "height_change_percent",
+                        "max_overlap"}) {
+    ASSERT_FALSE(run["errors"][q].is_null()) << q;
+    EXPECT_EQ(num(run["errors"][q]), 0.0) << q;
+    // Paired replicas (same nudges) differ by exactly nothing: the comparison is exact.
+    EXPECT_EQ(num(run["error_uncertainty"][q]), 0.0) << q;
+  }
+}
+
+TEST_F(TradeoffGrid, TheReplicasDiffer) {
+  // A 1e-9 d nudge must change the outcome: that spread is what the replicas measure.
+  const json& reps = runTagged(*result_, "base").at("replicas");
+  bool differ = false;
+  for (const char* q : {"saturation_stress", "kappa", "height_change_percent", "max_overlap"})
+    differ = differ || reps[0]["results"][q] != reps[1]["results"][q];
+  EXPECT_TRUE(differ);
+  EXPECT_GT(num(runTagged(*result_, "base")["results_sem"]["max_overlap"]), 0.0);
+}
+
+TEST_F(TradeoffGrid, ALargerTimestepCostsAccuracyAsVerletPredicts) {
+  const json& fine = runTagged(*result_, "dt_0.0001");
+  const json& coarse = runTagged(*result_, "dt_0.0002");
+  // Velocity Verlet's energy error is second order: doubling dt multiplies the drift by ~4.
+  const double ratio = num(coarse["results"]["energy_drift"]["value"]) / num(fine["results"]["energy_drift"]["value"]);
+  EXPECT_GT(ratio, 2.5);
+  EXPECT_LT(ratio, 7.0);
+  // The worst impact phase loses more restitution at the larger step.
+  EXPECT_GT(num(coarse["errors"]["restitution"]), num(fine["errors"]["restitution"]));
+  EXPECT_GT(num(coarse["errors"]["restitution"]), 0.0);
+  // Cost: half the steps over the same simulated time.
+  EXPECT_LT(num(coarse["particle_steps"]), 0.75 * num(fine["particle_steps"]));
+  // A restitution within 5 % holds over the whole grid at these dt.
+  bool found = false;
+  for (const json& line : (*result_)["recommendations"]) {
+    const std::string s = line;
+    if (s.rfind("for restitution (worst impact phase) within 5 %", 0) == 0) {
+      found = true;
+      EXPECT_NE(s.find("dt: any of the grid"), std::string::npos) << s;
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(TradeoffGrid, StoppedBetweenRunsAndResumedEndsTheSame) {
+  const fs::path dir = tempDir("tradeoff-resume");
+  const StudyConfig c = minimalGrid();
+  StudyOptions o;
+  o.outDir = (dir / "out").string();
+  o.packingCache = (*dir_ / "packings").string();  // the packing is the same: shared
+  const std::string resultPath = o.outDir + "/result.json";
+  // Stop as soon as two settings are in the result.
+  o.control.stopRequested = [&] {
+    if (!fs::exists(resultPath)) return false;
+    return json::parse(readFile(resultPath)).at("runs").size() >= 2;
+  };
+  EXPECT_THROW(runStudy(c, toJson(c), o), StopRequested);
+  const json partial = json::parse(readFile(resultPath));
+  EXPECT_FALSE(partial.at("complete"));
+  ASSERT_GE(partial.at("runs").size(), 2u);
+  ASSERT_LT(partial.at("runs").size(), 5u);
+
+  o.control.stopRequested = {};
+  ResolvedConfig rc;
+  const json resumed = resumeTradeoff(o.outDir, o, &rc);
+  EXPECT_EQ(rc.json, toJson(c));
+  EXPECT_TRUE(resumed.at("complete"));
+  EXPECT_EQ(resumed.at("provenance").at("resumes"), 1);
+  ASSERT_EQ(resumed.at("runs").size(), result_->at("runs").size());
+  for (size_t k = 0; k < resumed["runs"].size(); ++k) {
+    EXPECT_EQ(resumed["runs"][k]["tag"], (*result_)["runs"][k]["tag"]);
+    EXPECT_EQ(resumed["runs"][k]["results"], (*result_)["runs"][k]["results"]) << resumed["runs"][k]["tag"];
+    EXPECT_EQ(resumed["runs"][k]["errors"], (*result_)["runs"][k]["errors"]) << resumed["runs"][k]["tag"];
+  }
+  EXPECT_EQ(resumed.at("recommendations"), result_->at("recommendations"));
+  // Nothing left to resume.
+  EXPECT_THROW(resumeTradeoff(o.outDir, o), StateFileError);
+  fs::remove_all(dir);
+}
+
+TEST(TradeoffConfig, BadGridValuesNameTheField) {
+  auto refused = [](const std::string& set, const std::string& field) {
+    try {
+      resolveConfig("tradeoff", "tiny", "", {set});
+      ADD_FAILURE() << set << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field, field) << e.what();
+    }
+  };
+  refused("tradeoff.dts=[1e-4, 0.01]", "tradeoff.dts[1]");  // past 2/omega_0 = 3.16e-3
+  refused("tradeoff.replicas=0", "tradeoff.replicas");
+  refused("tradeoff.sizes=[300, 100]", "tradeoff.sizes[1]");  // R = 2.08 d
+  refused("tradeoff.tolerances=[0]", "tradeoff.tolerances[0]");
+  refused("tradeoff.speeds=[-0.1]", "tradeoff.speeds[0]");
+  refused("tradeoff.nn=3", "tradeoff.nn");
+  // Only the tradeoff has a grid.
+  try {
+    resolveConfig("upward-sweep", "tiny", "", {"tradeoff.replicas=2"});
+    ADD_FAILURE() << "a grid was accepted for upward-sweep";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "tradeoff") << e.what();
+  }
+  // And the sweep studies' JSON does not carry one.
+  EXPECT_FALSE(toJson(presetConfig("upward-sweep", "quick")).contains("tradeoff"));
+  EXPECT_TRUE(toJson(presetConfig("tradeoff", "quick")).contains("tradeoff"));
+}
