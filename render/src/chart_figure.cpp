@@ -228,6 +228,84 @@ void niceTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, boo
   }
 }
 
+namespace {
+
+// "10⁻³" (or "1e-3" without a font that has superscripts).
+std::string powerOfTen(int k) {
+  if (sym("\u2070", "").empty()) return "1e" + std::to_string(k);
+  static const char* kDigits[] = {"\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074",
+                                  "\u2075", "\u2076", "\u2077", "\u2078", "\u2079"};
+  std::string out = "10";
+  if (k < 0) out += "\u207b";
+  for (char c : std::to_string(std::abs(k))) out += kDigits[c - '0'];
+  return out;
+}
+
+}  // namespace
+
+void logTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, bool horizontal, double from) {
+  if (!(lo > 0.0) || !(hi > lo) || !std::isfinite(hi)) return;
+  const double llo = std::log10(lo), lhi = std::log10(hi), eps = 1e-9 * (lhi - llo);
+  const double lfrom = from > lo ? std::log10(from) : llo;
+  const int kLo = static_cast<int>(std::floor(llo)), kHi = static_cast<int>(std::ceil(lhi));
+  struct Tick {
+    double at;  // log10 of the value: VTK keeps a log axis' ticks in log space
+    int mantissa, decade;
+  };
+  std::vector<Tick> ticks;
+  for (int k = kLo; k <= kHi; ++k)
+    for (int m = 1; m <= 9; ++m) {
+      const double at = std::log10(m) + k;
+      if (at >= lfrom - eps && at <= lhi + eps) ticks.push_back({at, m, k});
+    }
+  // Label sets from the densest: 1-2-5 of every decade, then every decade, every second, ...
+  struct Choice {
+    bool oneTwoFive;
+    int everyDecades;
+  };
+  std::vector<Choice> choices{{true, 1}};
+  for (int n : {1, 2, 3, 4, 5, 10}) choices.push_back({false, n});
+  std::vector<std::string> labels(ticks.size());
+  for (const Choice& choice : choices) {
+    auto labelled = [&](const Tick& t) {
+      if (choice.oneTwoFive) return t.mantissa == 1 || t.mantissa == 2 || t.mantissa == 5;
+      return t.mantissa == 1 && ((t.decade % choice.everyDecades) + choice.everyDecades) % choice.everyDecades == 0;
+    };
+    bool plain = true;
+    for (const Tick& t : ticks)
+      if (labelled(t)) plain = plain && t.decade >= -3 && t.decade < 4;
+    if (choice.oneTwoFive && !plain) continue;  // "2 x 10^-5" labels would be too long
+    std::size_t count = 0;
+    bool fits = true;
+    double lastAt = 0.0;
+    std::size_t lastLength = 0;
+    for (std::size_t i = 0; i < ticks.size(); ++i) {
+      labels[i].clear();
+      if (!labelled(ticks[i])) continue;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", ticks[i].mantissa * std::pow(10.0, ticks[i].decade));
+      labels[i] = plain ? std::string(buf) : powerOfTen(ticks[i].decade);
+      const double at = pixels * (ticks[i].at - llo) / (lhi - llo);
+      const std::size_t length = plain ? labels[i].size() : std::to_string(ticks[i].decade).size() + 2;
+      const double need = horizontal ? 0.31 * font * (length + lastLength) + 0.8 * font : 1.5 * font;
+      if (count > 0 && at - lastAt < need) fits = false;
+      lastAt = at;
+      lastLength = length;
+      ++count;
+    }
+    if ((fits && count >= 2) || &choice == &choices.back()) break;
+  }
+  vtkNew<vtkDoubleArray> positions;
+  vtkNew<vtkStringArray> texts;
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    // The caller labels `from` itself (e.g. "0" under the data): no label just above it.
+    if (lfrom > llo && !horizontal && pixels * (ticks[i].at - lfrom) / (lhi - llo) < 1.5 * font) labels[i].clear();
+    positions->InsertNextValue(ticks[i].at);
+    texts->InsertNextValue(labels[i]);
+  }
+  axis->SetCustomTickPositions(positions, texts);
+}
+
 void placeChart(vtkChart* chart, int width, int height) {
   // Room around the chart so that the title and the outer tick labels are never clipped.
   const float w = static_cast<float>(width), h = static_cast<float>(height);
@@ -245,12 +323,12 @@ PlotFrame supersampled(const PlotFrame& frame) {
   return f;
 }
 
-ChartFigure::ChartFigure(const PlotFrame& frame)
+ChartFigure::ChartFigure(const PlotFrame& frame, double lookScale)
     : width_(frame.width),
       height_(frame.height),
       frame_(supersampled(frame)),
-      fonts_(fontSizesFor(frame_.width, frame_.height)),
-      scale_(std::clamp(std::min(frame_.width / 1200.0, frame_.height / 900.0), 0.55,
+      fonts_(fontSizesFor(static_cast<int>(frame_.width * lookScale), static_cast<int>(frame_.height * lookScale))),
+      scale_(std::clamp(std::min(frame_.width * lookScale / 1200.0, frame_.height * lookScale / 900.0), 0.55,
                         2.5 * kChartSupersample)),
       chart_(vtkSmartPointer<vtkChartXY>::New()),
       renderer_(vtkSmartPointer<vtkRenderer>::New()),
@@ -336,7 +414,7 @@ void ChartFigure::buildCurve(const Curve& c) {
     // Dashes are cut by us, in plot pixels, and drawn with a solid pen: VTK's own patterns are
     // fixed at a few window pixels and a dotted line comes out as faint hatching.
     std::vector<double> x, y;
-    const double plotW = 0.86 * frame_.width, plotH = 0.8 * frame_.height;  // plot area, roughly
+    const auto [plotW, plotH] = plotPixels();
     dashCurve(c.x, c.y, c.line, width, range_, frame_.logX, frame_.logY, plotW, plotH, x, y);
     vtkPlot* line = addTable(x, y, vtkChart::LINE);
     line->GetPen()->SetLineType(vtkPen::SOLID_LINE);
@@ -412,7 +490,7 @@ LegendCorner ChartFigure::chooseLegendCorner() const {
       ++entries;
       longest = std::max(longest, it.curve.label.size());
     }
-  const double plotW = 0.86 * frame_.width, plotH = 0.8 * frame_.height;
+  const auto [plotW, plotH] = plotPixels();
   const double boxW = std::min(0.9, (60 * scale_ + 0.62 * fonts_.legend * longest + 20 * scale_) / plotW);
   const double boxH = std::min(0.9, (entries * 1.3 * fonts_.legend + 12 * scale_) / plotH);
   auto nx = [&](double x) {
@@ -458,8 +536,29 @@ LegendCorner ChartFigure::chooseLegendCorner() const {
   return order[best];
 }
 
-void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* context) {
-  placeChart(chart_, frame_.width, frame_.height);
+std::array<double, 2> ChartFigure::plotPixels() const {
+  if (plotArea_[2] > 0.0) return {plotArea_[2], plotArea_[3]};
+  return {0.86 * frame_.width, 0.8 * frame_.height};
+}
+
+void ChartFigure::setPlotArea(const std::array<double, 4>& rect) { plotArea_ = rect; }
+
+void ChartFigure::hideAxes() { axesHidden_ = true; }
+
+void ChartFigure::useLogTicks(double yFrom) {
+  logTicks_ = true;
+  logTicksFromY_ = yFrom;
+}
+
+vtkRenderer* ChartFigure::build() {
+  if (plotArea_[2] > 0.0) {
+    chart_->SetLayoutStrategy(vtkChart::AXES_TO_RECT);
+    chart_->SetSize(vtkRectf(static_cast<float>(plotArea_[0]), static_cast<float>(plotArea_[1]),
+                             static_cast<float>(plotArea_[2]), static_cast<float>(plotArea_[3])));
+    chart_->SetRenderEmpty(true);
+  } else {
+    placeChart(chart_, frame_.width, frame_.height);
+  }
   chart_->SetTitle(frame_.title);
   setFont(chart_->GetTitleProperties(), fonts_.title, true);
   vtkAxis* xAxis = chart_->GetAxis(vtkAxis::BOTTOM);
@@ -471,8 +570,22 @@ void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* cont
   range_ = {xr[0], xr[1], yr[0], yr[1]};
   fixAxis(xAxis, xr, frame_.logX);
   fixAxis(yAxis, yr, frame_.logY);
-  if (!frame_.logX) niceTicks(xAxis, xr[0], xr[1], 0.84 * frame_.width, fonts_.axisLabels, true);
-  if (!frame_.logY) niceTicks(yAxis, yr[0], yr[1], 0.78 * frame_.height, fonts_.axisLabels, false);
+  const bool exact = plotArea_[2] > 0.0;
+  if (!frame_.logX)
+    niceTicks(xAxis, xr[0], xr[1], exact ? plotArea_[2] : 0.84 * frame_.width, fonts_.axisLabels, true);
+  if (!frame_.logY)
+    niceTicks(yAxis, yr[0], yr[1], exact ? plotArea_[3] : 0.78 * frame_.height, fonts_.axisLabels, false);
+  const auto [plotW, plotH] = plotPixels();
+  if (logTicks_ && frame_.logX) logTicks(xAxis, xr[0], xr[1], plotW, fonts_.axisLabels, true);
+  if (logTicks_ && frame_.logY) logTicks(yAxis, yr[0], yr[1], plotH, fonts_.axisLabels, false, logTicksFromY_);
+  if (axesHidden_)
+    for (vtkAxis* axis : {xAxis, yAxis}) {
+      axis->SetAxisVisible(false);
+      axis->SetTicksVisible(false);
+      axis->SetLabelsVisible(false);
+      axis->SetTitleVisible(false);
+      axis->SetGridVisible(false);
+    }
 
   for (const Item& item : items_) {
     if (item.area)
@@ -483,8 +596,7 @@ void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* cont
       buildCurve(item.curve);
   }
 
-  vtkNew<vtkTextActor> note;
-  if (curves_ == 0) {
+  if (curves_ == 0 && !axesHidden_) {
     // VTK draws no axes without a visible plot: add an invisible one inside the frame.
     Curve frameOnly;
     frameOnly.colour = Rgb{255, 255, 255};
@@ -492,14 +604,15 @@ void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* cont
     frameOnly.y = {yr[0], yr[1]};
     buildCurve(frameOnly);
     chart_->GetPlot(chart_->GetNumberOfPlots() - 1)->SetColor(255, 255, 255, 0);
-    note->SetInput("no data");
-    setFont(note->GetTextProperty(), fonts_.title);
-    note->GetTextProperty()->SetColor(0.45, 0.45, 0.45);
-    note->GetTextProperty()->SetJustificationToCentered();
-    note->GetTextProperty()->SetVerticalJustificationToCentered();
-    note->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    note->SetPosition(0.5, 0.5);
-    renderer_->AddActor2D(note);
+    note_ = vtkSmartPointer<vtkTextActor>::New();
+    note_->SetInput("no data");
+    setFont(note_->GetTextProperty(), fonts_.title);
+    note_->GetTextProperty()->SetColor(0.45, 0.45, 0.45);
+    note_->GetTextProperty()->SetJustificationToCentered();
+    note_->GetTextProperty()->SetVerticalJustificationToCentered();
+    note_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    note_->SetPosition(0.5, 0.5);
+    renderer_->AddActor2D(note_);
   }
 
   chart_->SetShowLegend(labelled_ > 1);
@@ -514,10 +627,14 @@ void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* cont
     setFont(legend->GetLabelProperties(), fonts_.legend);
     legend->SetSymbolWidth(static_cast<int>(60 * scale_));
     legend->GetBrush()->SetColor(255, 255, 255, 230);
+    if (axesHidden_) legend->GetPen()->SetColor(255, 255, 255, 0);  // the panel is the legend's box
   }
+  return renderer_;
+}
 
+void ChartFigure::write(const std::filesystem::path& png, OffscreenContext* context) {
+  build();
   renderToPng(renderer_.GetPointer(), width_, height_, png, context, kChartSupersample);
-  if (curves_ == 0) renderer_->RemoveActor2D(note);
 }
 
 }  // namespace silodem::render::detail

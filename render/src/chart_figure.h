@@ -1,11 +1,12 @@
 #pragma once
-// Internal: a vtkChartXY in its own renderer, styled from a PlotFrame. Shared by line plots and
-// histograms so that every chart looks the same.
+// Internal: a vtkChartXY in its own renderer, styled from a PlotFrame. Shared by line plots,
+// histograms and the panels of the Pareto figure so that every chart looks the same.
 
 #include <vtkAxis.h>
 #include <vtkChartXY.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
+#include <vtkTextActor.h>
 
 #include <array>
 #include <string>
@@ -27,7 +28,9 @@ PlotFrame supersampled(const PlotFrame& frame);
 
 class ChartFigure {
  public:
-  explicit ChartFigure(const PlotFrame& frame);
+  // `lookScale` multiplies the text, lines and markers this frame size would get: a panel of a
+  // grid is seen at the scale of the whole figure, so it needs larger type than its size implies.
+  explicit ChartFigure(const PlotFrame& frame, double lookScale = 1.0);
 
   // Keeps the curve's finite points (and, on log axes, positive ones). Returns false, adding
   // nothing, when no point is left. `index` picks the default colour.
@@ -38,7 +41,24 @@ class ChartFigure {
   bool addArea(const std::vector<double>& x, const std::vector<double>& y, double base,
                const Rgb& colour, double opacity);
 
-  // Fixes the axes, builds the plots, legend and "no data" note, then writes the PNG.
+  // Puts the corners of the axes exactly on this rectangle (x, y, width, height in pixels of the
+  // renderer, from its bottom left), leaving the labels outside it, instead of fitting axes and
+  // labels into the frame: a panel figure must know where the data land, to label lines in it.
+  void setPlotArea(const std::array<double, 4>& rect);
+
+  // No axes, ticks, grid or "no data" note: a panel that shows only the legend.
+  void hideAxes();
+
+  // Log axes get logTicks() instead of VTK's own ticks, which label 2 and 5 of every decade and
+  // crowd a small panel. No y ticks below `yFrom`: there the axis is no scale (e.g. a row of
+  // zero values drawn under the data).
+  void useLogTicks(double yFrom = 0.0);
+
+  // Fixes the axes and builds the plots, legend and "no data" note into the renderer returned,
+  // without drawing (a panel figure lays several out in one window). Call once.
+  vtkRenderer* build();
+
+  // build(), then writes the PNG.
   void write(const std::filesystem::path& png, OffscreenContext* context);
 
  private:
@@ -53,6 +73,8 @@ class ChartFigure {
   void buildArea(const Item& a);
   void buildLegendProxy(const Curve& c);
   LegendCorner chooseLegendCorner() const;
+  // Size of the plot area in pixels: exact when setPlotArea was called, else a close estimate.
+  std::array<double, 2> plotPixels() const;
 
   std::vector<Item> items_;
   std::array<double, 4> range_{};  // the axes as fixed in write(): xlo, xhi, ylo, yhi
@@ -63,6 +85,11 @@ class ChartFigure {
   double scale_;
   vtkSmartPointer<vtkChartXY> chart_;
   vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkTextActor> note_;
+  std::array<double, 4> plotArea_{};  // x, y, w, h; w = 0: laid out by VTK inside the frame
+  bool axesHidden_ = false;
+  bool logTicks_ = false;
+  double logTicksFromY_ = 0.0;
   std::array<double, 4> bounds_;  // xmin, xmax, ymin, ymax of what was added
   int curves_ = 0;
   int labelled_ = 0;
@@ -79,6 +106,12 @@ void dashCurve(const std::vector<double>& x, const std::vector<double>& y, LineS
 // Tick positions and labels at round steps (1, 2, 2.5, 5 x 10^k) inside [lo, hi], as many as
 // fit along `pixels` at this font size. For linear axes.
 void niceTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, bool horizontal);
+
+// Log axes: a tick and grid line at every 1..9 x 10^k inside [lo, hi], labels at 1, 2 and 5 x
+// 10^k while they fit along `pixels` at this font size, else at every (second, third, ...) decade.
+// Plain numbers ("0.05", "200") when every label lies in [1e-3, 1e4], else powers of ten.
+// Nothing below `from`, and no label just above it (where the caller labels `from` itself).
+void logTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, bool horizontal, double from = 0.0);
 
 // Lays the chart out inside the image with margins (FILL_RECT), axes drawn even when empty.
 void placeChart(vtkChart* chart, int width, int height);

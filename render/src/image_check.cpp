@@ -1,11 +1,14 @@
 #include "silodem/render/image_check.h"
 
+#include <vtkExtractVOI.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 #include <vtkPointData.h>
+#include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -95,8 +98,9 @@ ImageStats inspectImage(vtkImageData* image, const std::vector<Rgb>& probes, dou
   return s;
 }
 
-ImageStats inspectPng(const std::filesystem::path& png, const std::vector<Rgb>& probes,
-                      double tolerance, ColourMatch match) {
+namespace {
+
+vtkSmartPointer<vtkImageData> readPng(const std::filesystem::path& png) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(png, ec))
     throw RenderError("cannot read image " + png.string() + ": no such file");
@@ -107,7 +111,30 @@ ImageStats inspectPng(const std::filesystem::path& png, const std::vector<Rgb>& 
   reader->Update();
   if (reader->GetErrorCode() != 0)
     throw RenderError("cannot read image " + png.string() + ": vtkPNGReader failed");
-  return inspectImage(reader->GetOutput(), probes, tolerance, match);
+  vtkSmartPointer<vtkImageData> image = reader->GetOutput();
+  return image;
+}
+
+}  // namespace
+
+ImageStats inspectPng(const std::filesystem::path& png, const std::vector<Rgb>& probes,
+                      double tolerance, ColourMatch match) {
+  return inspectImage(readPng(png), probes, tolerance, match);
+}
+
+ImageStats inspectPng(const std::filesystem::path& png, const PixelBox& box, const std::vector<Rgb>& probes,
+                      double tolerance, ColourMatch match) {
+  vtkSmartPointer<vtkImageData> image = readPng(png);
+  int dims[3];
+  image->GetDimensions(dims);
+  const int x0 = std::max(box.x0, 0), y0 = std::max(box.y0, 0);
+  const int x1 = std::min(box.x1, dims[0]), y1 = std::min(box.y1, dims[1]);
+  if (x1 <= x0 || y1 <= y0) return inspectImage(nullptr, probes, tolerance, match);
+  vtkNew<vtkExtractVOI> crop;
+  crop->SetInputData(image);
+  crop->SetVOI(x0, x1 - 1, y0, y1 - 1, 0, 0);
+  crop->Update();
+  return inspectImage(crop->GetOutput(), probes, tolerance, match);
 }
 
 void requireDrawn(const ImageStats& stats, const std::string& what) {

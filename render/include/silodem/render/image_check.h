@@ -37,6 +37,18 @@ struct ImageStats {
 ImageStats inspectPng(const std::filesystem::path& png, const std::vector<Rgb>& probes = {},
                       double tolerance = 40.0, ColourMatch match = ColourMatch::Exact);
 
+// A rectangle of pixels: columns [x0, x1) and rows [y0, y1), rows counted from the bottom as
+// VTK image data are (a PNG file counts them from the top).
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// inspectPng over `box` only (clipped to the image): e.g. whether the marker drawn at a known
+// data point has its colour. width and height are those of the clipped box; a box outside the
+// image gives 0 x 0.
+ImageStats inspectPng(const std::filesystem::path& png, const PixelBox& box, const std::vector<Rgb>& probes = {},
+                      double tolerance = 40.0, ColourMatch match = ColourMatch::Exact);
+
 // Same on an image in memory: 3 or 4 unsigned-char components (alpha ignored).
 ImageStats inspectImage(vtkImageData* image, const std::vector<Rgb>& probes = {},
                         double tolerance = 40.0, ColourMatch match = ColourMatch::Exact);
