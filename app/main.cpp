@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "bench.h"
+#include "bench_savings.h"
 #include "commands.h"
 
 namespace {
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "frictionless"}));
   b->add_option("--write-lammps", bench.lammpsData, "write the small packing as a LAMMPS data file");
   b->add_flag("--json", bench.json, "print JSON");
+  b->add_flag("--savings", bench.savings,
+              "time what is saved by skipping work a scene does not need (friction, rotation, base pairs, "
+              "measurements)");
 
   try {
     app.parse(argc, argv);
@@ -96,7 +100,7 @@ int main(int argc, char** argv) {
   if (*showCmd) return showCommand(showStudy, showPreset);
   if (*listCmd) return listCommand();
   if (*renderCmd) return renderCommand(renderDir, quiet);
-  if (*b) return runBench(bench);
+  if (*b) return bench.savings ? runSavings(bench) : runBench(bench);
   installStopHandlers();
   return defaultCommand(quiet);
 }

@@ -102,7 +102,7 @@ void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p,
           const int cc = (z * g.ny + y) * g.nx + x;
           for (int k = cellStart_[cc]; k < cellStart_[cc + 1]; ++k) {
             const int j = cellIndex_[k];
-            if (j <= i || (iImm && p.immobile[j])) continue;
+            if (j <= i || (iImm && p.immobile[j] && !listImmobilePairs)) continue;
             const double cut = p.radius[i] + p.radius[j] + skin;
             if (norm2(ri - from[j]) < cut * cut) emit(j);
           }

@@ -18,6 +18,7 @@ struct NeighborList {
   std::vector<int32_t> revOffsets, revEntries;
   std::vector<Vec3> buildPos;    // positions the list was built from
   bool keepShear = true;
+  bool listImmobilePairs = false;  // benchmark aid: pairs of two immobile grains never interact
   int64_t builds = 0;
 
   size_t entries() const { return partner.size(); }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <omp.h>
 
@@ -46,7 +47,7 @@ struct Simulation::Impl {
   void configure();
   void ensureSizes();
   void rebuild(const std::vector<Vec3>& from);
-  template <NormalLaw L, bool PF, bool WF> static void stepOnce(Impl& s);
+  template <NormalLaw L, bool PF, bool WF, bool RotAlways> static void stepOnce(Impl& s);
   template <NormalLaw L, bool PF, bool WF, bool Update>
   void wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3& T, ContactRecord* rec, int* nrec);
   double wallVelocity() const { return program.velocity(time - programStart); }
@@ -57,17 +58,23 @@ struct Simulation::Impl {
 void Simulation::Impl::configure() {
   const ContactParams& c = cfg.contact;
   lc = {c.kn, c.kt, c.gamma_n, c.gamma_t, cfg.dt, 1.0 / c.d_ref};
-  pairFriction = c.pairFriction();
-  wallFriction = c.wallFriction() && (cfg.cylinderRadius > 0 || cfg.hasFloor);
+  pairFriction = c.pairFriction() || cfg.extraWork.tangential;
+  wallFriction = (c.wallFriction() || cfg.extraWork.tangential) && (cfg.cylinderRadius > 0 || cfg.hasFloor);
   list.keepShear = pairFriction;
+  list.listImmobilePairs = cfg.extraWork.immobilePairs;
   // The law and which frictional parts exist are fixed here, once: the step runs a
-  // specialised loop without branches on them.
-  static constexpr StepFn table[2][2][2] = {
-      {{&stepOnce<NormalLaw::Hooke, false, false>, &stepOnce<NormalLaw::Hooke, false, true>},
-       {&stepOnce<NormalLaw::Hooke, true, false>, &stepOnce<NormalLaw::Hooke, true, true>}},
-      {{&stepOnce<NormalLaw::Hertz, false, false>, &stepOnce<NormalLaw::Hertz, false, true>},
-       {&stepOnce<NormalLaw::Hertz, true, false>, &stepOnce<NormalLaw::Hertz, true, true>}}};
-  stepFn = table[c.law == NormalLaw::Hertz][pairFriction][wallFriction];
+  // specialised loop without branches on them. (Rotation is integrated whenever there is
+  // friction; RotAlways only matters for the frictionless kernels.)
+  const bool rot = cfg.extraWork.rotation;
+  auto pick = [rot](auto law, bool pf, bool wf) -> StepFn {
+    constexpr NormalLaw L = decltype(law)::value;
+    if (pf) return wf ? &stepOnce<L, true, true, false> : &stepOnce<L, true, false, false>;
+    if (wf) return &stepOnce<L, false, true, false>;
+    return rot ? &stepOnce<L, false, false, true> : &stepOnce<L, false, false, false>;
+  };
+  stepFn = c.law == NormalLaw::Hertz
+               ? pick(std::integral_constant<NormalLaw, NormalLaw::Hertz>{}, pairFriction, wallFriction)
+               : pick(std::integral_constant<NormalLaw, NormalLaw::Hooke>{}, pairFriction, wallFriction);
 }
 
 void Simulation::Impl::ensureSizes() {
@@ -166,9 +173,9 @@ inline void parallelStages(int n, int threads, Stages&... stages) {
 //   4. gather the reactions, add walls, second half kick.
 // No atomics anywhere, and the summation order is fixed by the list, so the result is
 // bit-identical for any thread count.
-template <NormalLaw L, bool PF, bool WF>
+template <NormalLaw L, bool PF, bool WF, bool RotAlways>
 void Simulation::Impl::stepOnce(Impl& s) {
-  constexpr bool Rot = PF || WF;  // without friction no torque can arise
+  constexpr bool Rot = PF || WF || RotAlways;  // without friction no torque can arise
   ParticleArrays& p = s.p;
   const int n = static_cast<int>(p.size());
   const double dt = s.cfg.dt, half = 0.5 * dt;
@@ -520,6 +527,7 @@ void Simulation::loadState(const EngineState& st) {
   }
   s.list = NeighborList{};
   s.list.keepShear = s.pairFriction;
+  s.list.listImmobilePairs = s.cfg.extraWork.immobilePairs;
   if (st.buildPos.size() == n) {
     // Rebuild from the positions of the saved list so the entry order, and with it the
     // summation order, matches the run that saved this state.

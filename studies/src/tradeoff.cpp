@@ -996,6 +996,19 @@ std::vector<std::string> tradeoffRecommendations(const nlohmann::json& result, c
         parts.push_back(p);
       }
       for (size_t k = 0; k < parts.size(); ++k) line << (k ? ", " : "") << parts[k];
+      // How many replicas would decide the tolerance: two means of M runs differ by
+      // sigma_1 sqrt(2/M) (sigma_1 the relative scatter of one run, the rms difference of two
+      // runs over sqrt 2), and "within" needs twice that below the tolerance.
+      const double rms = result.contains("noise_floor") && result["noise_floor"].contains("nudged_rms")
+                             ? result["noise_floor"]["nudged_rms"].value(q.key, kNaN)
+                             : kNaN;
+      if (!q.model && std::isfinite(rms) && rms > 0) {
+        const double sigma1 = rms / std::sqrt(2.0);
+        const double needed = std::ceil(8 * sigma1 * sigma1 / (tol * tol));
+        const int have = result.contains("base") ? result["base"].value("replicas", 1) : 1;
+        line << "; one run scatters by " << pct(sigma1) << ", so deciding " << num(100 * tol) << " % takes about "
+             << static_cast<long long>(needed) << (needed == 1 ? " run" : " runs") << " a setting (this grid: " << have << ")";
+      }
       lines.push_back(line.str());
     }
   }

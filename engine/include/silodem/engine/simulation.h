@@ -23,6 +23,13 @@ struct SceneConfig {
   double skin = 0.3;           // Verlet skin, d
   int threads = 1;             // OpenMP threads used by step()
   bool forceRebuildEveryStep = false;  // testing aid: rebuild the list every step
+  // Benchmark aids (`silodem bench --savings`): do work this scene does not need, to measure
+  // what skipping it saves. The trajectory is the same either way (test_engine checks it).
+  struct ExtraWork {
+    bool tangential = false;     // the frictional kernels and their springs even at mu = 0
+    bool rotation = false;       // integrate rotation even where no torque can arise
+    bool immobilePairs = false;  // list (and compute) pairs of two immobile base grains
+  } extraWork;
 };
 
 // A contact as seen from outside the engine, for stress, zeta and wall measurements.

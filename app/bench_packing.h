@@ -1,0 +1,36 @@
+#pragma once
+// The packings `silodem bench` times, and how it times them.
+#include <cstdint>
+#include <string>
+
+#include "silodem/engine/simulation.h"
+
+namespace silodem::app {
+
+struct Packing {
+  double radius;
+  EngineState state;
+  SceneConfig config;
+};
+
+struct Timing {
+  int threads;
+  double seconds;
+  double rate;  // particle-steps per second
+  int64_t rebuilds;
+  double neighborsPerParticle;
+  double contactsPerParticle;
+};
+
+// The scene of a bench variant: "paper" (the paper's friction) or "frictionless".
+SceneConfig benchConfig(double radius, const std::string& variant);
+
+// A dense packing of n grains in a cylinder of this radius, settled under the variant's model;
+// cached in cacheDir (when not empty), since settling costs far more than the timing.
+Packing buildPacking(int n, double radius, const std::string& variant, const std::string& cacheDir);
+
+// `steps` steps from the packing on `threads` threads, after 200 warm-up steps, doing `extra`
+// work besides what the scene needs.
+Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::ExtraWork& extra = {});
+
+}  // namespace silodem::app

@@ -1,0 +1,142 @@
+// `silodem bench --savings`: what the engine saves by modelling only what a scene requires.
+// Each saving is timed as the same packing stepped with and without the work it skips (the
+// engine's ExtraWork switches put it back without changing the trajectory), best of three
+// interleaved repetitions on one thread, so that a load change on the machine hits both alike.
+#include "bench_savings.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench_packing.h"
+#include "silodem/studies/config_io.h"
+#include "silodem/studies/scenes.h"
+#include "silodem/studies/snapshot.h"
+
+namespace silodem::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Variant {
+  const char* name;
+  const Packing* packing;
+  SceneConfig::ExtraWork extra;
+};
+
+// Particle-steps per second of each variant, best of `reps` rounds that each time every variant.
+std::vector<Timing> bestOf(const std::vector<Variant>& vs, int steps, int reps) {
+  std::vector<Timing> best(vs.size());
+  for (int r = 0; r < reps; ++r)
+    for (size_t k = 0; k < vs.size(); ++k) {
+      const Timing t = timeSteps(*vs[k].packing, 1, steps, vs[k].extra);
+      if (r == 0 || t.rate > best[k].rate) best[k] = t;
+    }
+  return best;
+}
+
+// Seconds per call of `measure` on the packing after a few steps, best of three batches.
+template <class Measure>
+double secondsPerCall(const Packing& pk, int calls, Measure measure) {
+  SceneConfig c = pk.config;
+  Simulation sim(c);
+  sim.loadState(pk.state);
+  sim.step(200);
+  double best = 1e300;
+  for (int r = 0; r < 3; ++r) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < calls; ++k) measure(sim);
+    best = std::min(best, since(t0) / calls);
+  }
+  return best;
+}
+
+}  // namespace
+
+int runSavings(const BenchOptions& o) {
+  const int n = o.smallN;
+  const double radius = 5;
+  std::fprintf(stderr, "bench: settling the packings (%d grains, R = %g d, with and without friction)...\n", n, radius);
+  const Packing frictional = buildPacking(n, radius, "paper", o.cacheDir);
+  const Packing frictionless = buildPacking(n, radius, "frictionless", o.cacheDir);
+  SceneConfig::ExtraWork none, rotation, tangential, immobilePairs;
+  rotation.rotation = true;
+  tangential.tangential = true;
+  immobilePairs.immobilePairs = true;
+  const std::vector<Variant> vs{
+      {"frictional scene, as needed", &frictional, none},
+      {"frictional scene + pairs of immobile base grains", &frictional, immobilePairs},
+      {"frictionless scene, as needed", &frictionless, none},
+      {"frictionless scene + rotation integrated", &frictionless, rotation},
+      {"frictionless scene + tangential springs and rotation", &frictionless, tangential},
+  };
+  const std::vector<Timing> t = bestOf(vs, o.steps, 3);
+
+  // What the studies measure, against the cost of a step.
+  studies::StudyConfig cfg = studies::presetConfig("upward-sweep", "quick");
+  cfg.packing.radius = radius;
+  const double stepSeconds = 1.0 / (t[0].rate / frictional.state.particles.size());
+  const double seriesSeconds = secondsPerCall(frictional, 200, [&](const Simulation& s) {
+    const studies::SeriesPoint p = studies::measureSeriesPoint(s, cfg);
+    const double ke = studies::kineticEnergyPerParticle(s);
+    if (!(p.z0 + ke > -1e300)) std::fprintf(stderr, "?");  // keeps the work observable
+  });
+  const double contactsSeconds = secondsPerCall(frictional, 50, [](const Simulation& s) {
+    if (s.contacts().empty()) std::fprintf(stderr, "?");
+  });
+  const double stepsPerSample = cfg.measure.series_interval / frictional.config.dt;
+
+  nlohmann::json out;
+  out["steps"] = o.steps;
+  out["threads"] = 1;
+  out["particles"] = frictional.state.particles.size();
+  out["method"] = "best of 3 interleaved repetitions per variant; particle-steps per second";
+  auto rel = [&](size_t k, size_t base) { return t[k].rate / t[base].rate; };
+  for (size_t k = 0; k < vs.size(); ++k)
+    out["variants"].push_back({{"name", vs[k].name},
+                               {"particle_steps_per_second", t[k].rate},
+                               {"neighbors_per_particle", t[k].neighborsPerParticle},
+                               {"contacts_per_particle", t[k].contactsPerParticle}});
+  out["savings"] = {
+      {"immobile_pairs_speedup", rel(0, 1)},
+      {"immobile_pair_list_fraction", 1 - t[0].neighborsPerParticle / t[1].neighborsPerParticle},
+      {"rotation_speedup", rel(2, 3)},
+      {"tangential_and_rotation_speedup", rel(2, 4)},
+      {"frictionless_over_frictional", rel(2, 0)},
+      {"series_sample_seconds", seriesSeconds},
+      {"series_sample_in_steps", seriesSeconds / stepSeconds},
+      {"series_overhead_at_interval", seriesSeconds / stepSeconds / stepsPerSample},
+      {"series_interval_steps", stepsPerSample},
+      {"contacts_seconds", contactsSeconds},
+      {"contacts_in_steps", contactsSeconds / stepSeconds}};
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("N = %zu particles, %d steps, 1 thread, best of 3:\n", frictional.state.particles.size(), o.steps);
+  for (size_t k = 0; k < vs.size(); ++k)
+    std::printf("  %-55s %.3g particle-steps/s (%.1f neighbours, %.2f contacts per particle)\n", vs[k].name,
+                t[k].rate, t[k].neighborsPerParticle, t[k].contactsPerParticle);
+  std::printf("savings:\n");
+  std::printf("  never listing immobile pairs: %.3fx (they are %.2f %% of the list)\n", rel(0, 1),
+              100 * (1 - t[0].neighborsPerParticle / t[1].neighborsPerParticle));
+  std::printf("  skipping rotation without friction: %.3fx\n", rel(2, 3));
+  std::printf("  skipping tangential work, springs and rotation without friction: %.3fx\n", rel(2, 4));
+  std::printf("  a series sample (height, apparent mass, saturation stress, kinetic energy) costs %.3g ms = %.2f steps;\n"
+              "    at the default interval (%g steps) it adds %.3f %% to the run; nothing is measured in between\n",
+              1e3 * seriesSeconds, seriesSeconds / stepSeconds, stepsPerSample,
+              100 * seriesSeconds / stepSeconds / stepsPerSample);
+  std::printf("  the contact list of a snapshot (stress profiles, mobilisation) costs %.2f steps, once a snapshot\n",
+              contactsSeconds / stepSeconds);
+  return 0;
+}
+
+}  // namespace silodem::app
