@@ -500,3 +500,55 @@ TEST(CliNumerical, OverlapStopsWithExit3AndKeepsTheLastGoodCheckpoint) {
   EXPECT_EQ(o.code, 3) << o.err;
   fs::remove_all(dir);
 }
+
+// ---- The tradeoff study ------------------------------------------------------------------------
+
+TEST(CliTradeoff, BadGridValueExitsWith2NamingTheField) {
+  const fs::path dir = tempDir("tradeoff-bad");
+  const Outcome o = cli({"run", "tradeoff", "--preset", "tiny", "--no-render", "--out", (dir / "out").string(),
+                         "--set", "tradeoff.dts=[1e-4,0.01]"},
+                        dir / "log");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_NE(o.err.find("tradeoff.dts[1]"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("must be"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
+TEST(CliTradeoff, SigtermBetweenRunsThenResumeCompletes) {
+  const fs::path dir = tempDir("tradeoff-resume");
+  const fs::path out = dir / "out";
+  std::vector<std::string> args{"run", "tradeoff", "--preset", "tiny", "--no-render", "--quiet", "--out", out.string()};
+  for (const char* s : {"tradeoff.kns=[]", "tradeoff.settle_thresholds=[]", "tradeoff.sizes=[]", "tradeoff.speeds=[]",
+                        "tradeoff.skins=[0.3,0.6]", "tradeoff.replicas=1", "tradeoff.noise_replicas=1", "threads=1"}) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  Process p(args, {}, dir / "log1");
+  // Stop once the first setting is in the result (the pour is behind it).
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (p.running() && std::chrono::steady_clock::now() < end) {
+    try {
+      if (json::parse(readFile((out / "result.json").string())).at("runs").size() >= 1) break;
+    } catch (const std::exception&) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  p.signal(SIGTERM);
+  const Outcome stopped = p.wait();
+  ASSERT_EQ(stopped.code, 128 + SIGTERM) << stopped.err;
+  EXPECT_NE(stopped.err.find("silodem resume"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(json::parse(readFile((out / "result.json").string())).at("complete"));
+
+  const Outcome resumed = cli({"resume", out.string(), "--no-render", "--quiet"}, dir / "log2");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  const json r = json::parse(readFile((out / "result.json").string()));
+  EXPECT_TRUE(r.at("complete"));
+  EXPECT_EQ(r.at("provenance").at("resumes"), 1);
+  // base, dt 1e-4 (= base), dt 2e-4, skin 0.3 (= base), skin 0.6, one nudged replica
+  EXPECT_EQ(r.at("runs").size(), 6u);
+  // A second resume has nothing to do.
+  const Outcome again = cli({"resume", out.string(), "--no-render", "--quiet"}, dir / "log3");
+  EXPECT_EQ(again.code, 2) << again.err;
+  fs::remove_all(dir);
+}

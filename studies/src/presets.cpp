@@ -14,7 +14,8 @@ namespace {
 // the sweep. Fields a preset leaves alone keep the StudyConfig defaults.
 struct PresetRow {
   const char* name;
-  const char* description;
+  const char* description;          // of the pour and the sweeps
+  const char* tradeoffDescription;  // of the tradeoff grid
   void (*common)(StudyConfig&);
   void (*upward)(SweepConfig&);
   void (*downward)(SweepConfig&);
@@ -23,6 +24,7 @@ struct PresetRow {
 
 const PresetRow kPresets[] = {
     {"quick", "N = 3000 in R = 5 d; up: 0.1 and 0.05 d/tau over 2 d, down: -0.05 d/tau over 0.5 d; about ten minutes on 2 cores",
+     "N = 800 in R = 4 d, wall up 0.5 d at 0.1 d/tau; dt, k_n, skin, settling, N, v_s grids, 3 replicas each; about half an hour on 2 cores",
      [](StudyConfig& c) {
        c.packing.n = 3000;
        c.packing.radius = 5;
@@ -46,10 +48,13 @@ const PresetRow kPresets[] = {
        s.move_distance = 0.5;
        s.snapshot_distances = {0.25};
      },
-     [](TradeoffConfig&) {
-       // The TradeoffConfig defaults are the quick grid.
+     [](TradeoffConfig& t) {
+       // The TradeoffConfig defaults are the quick grid; three replicas a setting give each
+       // error an uncertainty of its own (one run of this pile scatters by 5-20 %).
+       t.replicas = 3;
      }},
     {"paper", "the paper's N = 50000 in R = 10 d and its five wall speeds, t_s = 1000 tau",
+     "the quick grid on N = 6400 in R = 8 d, sizes 3200 to 12800, 4 replicas each; many hours",
      [](StudyConfig& c) {
        c.packing.n = 50000;
        c.packing.radius = 10;
@@ -75,6 +80,7 @@ const PresetRow kPresets[] = {
        t.replicas = 4;
      }},
     {"tiny", "N = 400 in R = 3 d, one short fast move, loose settling; for CI end-to-end tests",
+     "N = 300 in R = 3 d, two values a sweep, 2 replicas, loose settling; for CI end-to-end tests",
      [](StudyConfig& c) {
        c.packing.n = 400;
        c.packing.radius = 3;
@@ -156,7 +162,8 @@ std::vector<StudyInfo> listStudies() {
   std::vector<StudyInfo> out;
   for (const StudyRow& s : kStudies) {
     StudyInfo info{s.name, s.description, {}, kDefaultPreset};
-    for (const PresetRow& p : kPresets) info.presets.push_back({p.name, p.description});
+    for (const PresetRow& p : kPresets)
+      info.presets.push_back({p.name, s.direction == Direction::Grid ? p.tradeoffDescription : p.description});
     out.push_back(std::move(info));
   }
   return out;
