@@ -238,13 +238,19 @@ int resumeCommand(const ResumeOptions& o) {
 }
 
 int defaultCommand(bool quiet) {
-  for (const char* study : {"upward-sweep", "downward-sweep"}) {
+  const char* studies[] = {"upward-sweep", "downward-sweep"};
+  for (const char* study : studies) {
     RunOptions o;
     o.study = study;
     o.quiet = quiet;
     if (!quiet) std::fprintf(stderr, "silodem: running %s (preset quick)\n", study);
     const int rc = runCommand(o);
-    if (rc != kExitOk || gStopSignal) return rc;
+    if (rc != kExitOk || gStopSignal) {
+      // `resume` continues one study; say what else the default had still to run.
+      if (study == studies[0])
+        std::fprintf(stderr, "silodem: the default's second study has not run: silodem run %s\n", studies[1]);
+      return rc;
+    }
   }
   return kExitOk;
 }

@@ -5,6 +5,7 @@
 // and resumed ends with the same results as one never stopped.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <string>
 
@@ -200,4 +201,51 @@ TEST(TradeoffConfig, BadGridValuesNameTheField) {
   // And the sweep studies' JSON does not carry one.
   EXPECT_FALSE(toJson(presetConfig("upward-sweep", "quick")).contains("tradeoff"));
   EXPECT_TRUE(toJson(presetConfig("tradeoff", "quick")).contains("tradeoff"));
+}
+
+namespace {
+
+// A dt sweep of hand-made runs: each with a kappa error and its one-sigma uncertainty.
+json syntheticDtSweep(const std::vector<std::array<double, 3>>& dtErrorSigma) {
+  json runs = json::array();
+  for (const auto& [dt, e, u] : dtErrorSigma)
+    runs.push_back({{"sweep", "dt"},
+                    {"value", dt},
+                    {"unit", "tau"},
+                    {"tag", "dt_" + std::to_string(dt)},
+                    {"status", "ok"},
+                    {"reference", e == 0},
+                    {"errors", {{"kappa", e}}},
+                    {"error_uncertainty", {{"kappa", u}}}});
+  return {{"runs", runs},
+          {"base", {{"replicas", 3}}},
+          {"noise_floor", {{"nudged_rms", {{"kappa", 0.2}}}}}};
+}
+
+std::string kappaLine(const json& result, double tol) {
+  for (const std::string& l : tradeoffRecommendations(result, {tol}))
+    if (l.rfind("for kappa", 0) == 0) return l;
+  return "";
+}
+
+}  // namespace
+
+TEST(TradeoffRecommendations, CountOnlySettingsSurelyWithinTheTolerance) {
+  // 1 % +- 2 x 0.5 % is surely within 5 %; 4 % +- 2 x 1 % might not be: dt stops at 2e-4.
+  const json r = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.01, 0.005}, {4e-4, 0.04, 0.01}, {8e-4, 0.3, 0.01}});
+  const std::string l = kappaLine(r, 0.05);
+  EXPECT_NE(l.find("dt at most 0.0002 tau"), std::string::npos) << l;
+  EXPECT_NE(l.find("dt = 0.0004 tau is off by 4 % +- 2 %: undecided at this precision"), std::string::npos) << l;
+  // Surely beyond: not called undecided.
+  const json r2 = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.2, 0.01}});
+  const std::string l2 = kappaLine(r2, 0.05);
+  EXPECT_NE(l2.find("dt: only the reference 0.0001 tau (dt = 0.0002 tau is off by 20 % +- 2 %)"), std::string::npos)
+      << l2;
+  // Every setting surely within.
+  const std::string l3 = kappaLine(syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.001, 0.001}}), 0.05);
+  EXPECT_NE(l3.find("dt: any of the grid (0.0001 tau .. 0.0002 tau)"), std::string::npos) << l3;
+  // One run scatters by 0.2 / sqrt 2 = 14.1 %: 8 sigma^2 / tol^2 = 64 runs decide 5 %.
+  EXPECT_NE(l.find("one run scatters by 14.1 %, so deciding 5 % takes about 64 runs a setting (this grid: 3)"),
+            std::string::npos)
+      << l;
 }
