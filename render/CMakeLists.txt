@@ -29,7 +29,9 @@ add_library(silodem_render STATIC
   src/image_check.cpp
   src/image_map_figure.cpp
   src/line_plot_figure.cpp
+  src/number_text.cpp
   src/offscreen_context.cpp
+  src/pareto_figure.cpp
   src/particle_figure.cpp
   src/png_output.cpp
   src/report_html.cpp
@@ -38,6 +40,8 @@ add_library(silodem_render STATIC
   src/study_renderer.cpp
   src/study_result.cpp
   src/text_style.cpp
+  src/tradeoff_result.cpp
+  src/tradeoff_study.cpp
 )
 target_include_directories(silodem_render PUBLIC include PRIVATE src)
 # OSMesa comes first on purpose: VTK's direct gl* calls must bind to OSMesa, not to libGL

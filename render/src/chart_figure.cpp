@@ -615,7 +615,7 @@ vtkRenderer* ChartFigure::build() {
     renderer_->AddActor2D(note_);
   }
 
-  chart_->SetShowLegend(labelled_ > 1);
+  chart_->SetShowLegend(labelled_ > (axesHidden_ ? 0 : 1));  // a legend panel shows even one entry
   if (vtkChartLegend* legend = chart_->GetLegend()) {
     const LegendCorner corner = frame_.legend == LegendCorner::Auto ? chooseLegendCorner() : frame_.legend;
     const bool right = corner == LegendCorner::TopRight || corner == LegendCorner::BottomRight;

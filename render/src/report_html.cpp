@@ -54,6 +54,11 @@ void writeReport(const Report& r, const std::filesystem::path& html) {
       o << "<tr><th>" << escapeHtml(k) << "</th><td>" << escapeHtml(v) << "</td></tr>\n";
     o << "</table>\n";
   }
+  for (const ReportList& l : r.lists) {
+    o << "<h2>" << escapeHtml(l.title) << "</h2>\n<ul>\n";
+    for (const auto& item : l.items) o << "<li>" << escapeHtml(item) << "</li>\n";
+    o << "</ul>\n";
+  }
   for (const ReportTable& t : r.tables) {
     o << "<h2>" << escapeHtml(t.title) << "</h2>\n<table>\n<tr>";
     for (const auto& h : t.header) o << "<th>" << escapeHtml(h) << "</th>";

@@ -1,6 +1,6 @@
 #pragma once
 // Internal: report.html, a static page that opens from disk: the config as pretty JSON, the
-// headline numbers and every figure with its caption.
+// headline numbers (lists, tables) and every figure with its caption.
 
 #include <nlohmann/json.hpp>
 
@@ -22,9 +22,16 @@ struct ReportTable {
   std::vector<std::vector<std::string>> rows;
 };
 
+// A bulleted list under its own heading (e.g. recommendations), shown before the tables.
+struct ReportList {
+  std::string title;
+  std::vector<std::string> items;
+};
+
 struct Report {
   std::string title;
   std::vector<std::pair<std::string, std::string>> facts;  // study, preset, commit, ...
+  std::vector<ReportList> lists;
   std::vector<ReportTable> tables;
   std::vector<ReportFigure> figures;
   std::vector<std::string> notes;  // pieces skipped

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "number_text.h"
 #include "report_html.h"
 #include "silodem/render/colour.h"
 #include "silodem/render/histogram_figure.h"
@@ -18,6 +19,7 @@
 #include "snapshot_csv.h"
 #include "study_result.h"
 #include "text_style.h"
+#include "tradeoff_study.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -29,13 +31,6 @@ namespace {
 using namespace detail;
 
 // ---- small formatting helpers -------------------------------------------------------------
-
-std::string fmt(double v, int significant = 3) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
-  return buf;
-}
 
 std::string signedFmt(double v) { return (std::isfinite(v) && v > 0 ? "+" : "") + fmt(v); }
 
@@ -137,8 +132,8 @@ class StudyFigures {
   StudyFigures(const fs::path& dir, const RenderStudyOptions& opt)
       : dir_(dir), figures_(dir / "figures"), opt_(opt) {}
 
-  std::vector<fs::path> run() {
-    result_ = readStudyResult(dir_ / "result.json");
+  std::vector<fs::path> run(const json& result) {
+    result_ = studyResultFrom(result);
     std::error_code ec;
     fs::create_directories(figures_, ec);
     if (ec) throw RenderError("cannot create " + figures_.string() + ": " + ec.message());
@@ -787,8 +782,12 @@ class StudyFigures {
 }  // namespace
 
 std::vector<fs::path> renderStudy(const fs::path& dir, const RenderStudyOptions& options) {
+  const json result = detail::readResultJson(dir / "result.json");
+  // The tradeoff study has no snapshots or wall runs of its own kind: its figure is a different one.
+  if (detail::text(detail::member(result, "study")) == "tradeoff")
+    return detail::renderTradeoffStudy(dir, result, options);
   StudyFigures figures(dir, options);
-  return figures.run();
+  return figures.run(result);
 }
 
 }  // namespace silodem::render

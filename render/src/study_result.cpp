@@ -10,25 +10,10 @@ namespace silodem::render::detail {
 
 namespace {
 
-const json& at(const json& j, const char* key) {
-  static const json kNull;
-  if (j.is_object()) {
-    auto it = j.find(key);
-    if (it != j.end()) return *it;
-  }
-  return kNull;
-}
-
-std::string text(const json& j) {
-  if (j.is_string()) return j.get<std::string>();
-  if (j.is_number()) return j.dump();
-  return {};
-}
-
 Quantity quantity(const json& j) {
   Quantity q;
   q.value = number(j);
-  q.unit = text(at(j, "unit"));
+  q.unit = text(member(j, "unit"));
   return q;
 }
 
@@ -36,18 +21,18 @@ Fit fit(const json& j) {
   Fit f;
   if (!j.is_object()) return f;
   f.present = true;
-  f.ok = at(j, "ok").is_boolean() && at(j, "ok").get<bool>();
-  f.reason = text(at(j, "reason"));
-  f.l = quantity(at(j, "l"));
-  f.lErr = quantity(at(j, "l_err"));
-  f.kappa = quantity(at(j, "kappa"));
-  f.kappaErr = quantity(at(j, "kappa_err"));
-  f.rms = quantity(at(j, "rms_residual"));
-  f.a = quantity(at(j, "a"));
-  f.aErr = quantity(at(j, "a_err"));
-  f.z0 = quantity(at(j, "z0"));
-  f.rho = quantity(at(j, "rho"));
-  const json& range = at(j, "depth_range");
+  f.ok = flag(member(j, "ok"));
+  f.reason = text(member(j, "reason"));
+  f.l = quantity(member(j, "l"));
+  f.lErr = quantity(member(j, "l_err"));
+  f.kappa = quantity(member(j, "kappa"));
+  f.kappaErr = quantity(member(j, "kappa_err"));
+  f.rms = quantity(member(j, "rms_residual"));
+  f.a = quantity(member(j, "a"));
+  f.aErr = quantity(member(j, "a_err"));
+  f.z0 = quantity(member(j, "z0"));
+  f.rho = quantity(member(j, "rho"));
+  const json& range = member(j, "depth_range");
   std::vector<double> r = numbers(range);
   if (r.size() < 2 && range.is_array() && range.size() >= 2)  // an array of quantities
     r = {number(range[0]), number(range[1])};
@@ -62,41 +47,41 @@ Zeta zeta(const json& j) {
   Zeta z;
   if (!j.is_object()) return z;
   z.present = true;
-  z.edges = numbers(at(j, "bin_edges"));
-  z.bulk = numbers(at(j, "bulk"));
-  z.wall = numbers(at(j, "wall"));
-  z.wallTop = numbers(at(j, "wall_top"));
-  const json& cf = at(j, "coulomb_fraction");
-  z.coulombBulk = number(at(cf, "bulk"));
-  z.coulombWall = number(at(cf, "wall"));
-  z.coulombWallTop = number(at(cf, "wall_top"));
+  z.edges = numbers(member(j, "bin_edges"));
+  z.bulk = numbers(member(j, "bulk"));
+  z.wall = numbers(member(j, "wall"));
+  z.wallTop = numbers(member(j, "wall_top"));
+  const json& cf = member(j, "coulomb_fraction");
+  z.coulombBulk = number(member(cf, "bulk"));
+  z.coulombWall = number(member(cf, "wall"));
+  z.coulombWallTop = number(member(cf, "wall_top"));
   return z;
 }
 
 Snapshot snapshot(const json& j) {
   Snapshot s;
-  s.label = text(at(j, "label"));
-  s.time = quantity(at(j, "time"));
-  s.wallDistance = quantity(at(j, "wall_distance"));
-  s.height = quantity(at(j, "height"));
-  s.saturationStress = quantity(at(j, "saturation_stress"));
-  s.apparentMass = quantity(at(j, "apparent_mass"));
-  s.packingFraction = quantity(at(j, "packing_fraction"));
-  s.density = quantity(at(j, "density"));
-  s.particlesFile = text(at(j, "particles_file"));
-  const json& sp = at(j, "stress_profile");
-  s.stress.z = numbers(at(sp, "z"));
-  s.stress.sigmaZZ = numbers(at(sp, "sigma_zz"));
-  s.stress.sigmaRR = numbers(at(sp, "sigma_rr"));
-  if (!text(at(at(sp, "sigma_zz"), "unit")).empty()) s.stress.sigmaUnit = text(at(at(sp, "sigma_zz"), "unit"));
-  s.janssen = fit(at(j, "janssen"));
-  s.vanelClement = fit(at(j, "vanel_clement"));
-  s.zeta = zeta(at(j, "zeta"));
+  s.label = text(member(j, "label"));
+  s.time = quantity(member(j, "time"));
+  s.wallDistance = quantity(member(j, "wall_distance"));
+  s.height = quantity(member(j, "height"));
+  s.saturationStress = quantity(member(j, "saturation_stress"));
+  s.apparentMass = quantity(member(j, "apparent_mass"));
+  s.packingFraction = quantity(member(j, "packing_fraction"));
+  s.density = quantity(member(j, "density"));
+  s.particlesFile = text(member(j, "particles_file"));
+  const json& sp = member(j, "stress_profile");
+  s.stress.z = numbers(member(sp, "z"));
+  s.stress.sigmaZZ = numbers(member(sp, "sigma_zz"));
+  s.stress.sigmaRR = numbers(member(sp, "sigma_rr"));
+  if (!text(member(member(sp, "sigma_zz"), "unit")).empty()) s.stress.sigmaUnit = text(member(member(sp, "sigma_zz"), "unit"));
+  s.janssen = fit(member(j, "janssen"));
+  s.vanelClement = fit(member(j, "vanel_clement"));
+  s.zeta = zeta(member(j, "zeta"));
   return s;
 }
 
 std::vector<std::vector<double>> rows(const json& j) {
-  const json& a = j.is_object() ? at(j, "values") : j;
+  const json& a = j.is_object() ? member(j, "values") : j;
   std::vector<std::vector<double>> out;
   if (!a.is_array()) return out;
   for (const json& row : a) out.push_back(numbers(row));
@@ -105,56 +90,73 @@ std::vector<std::vector<double>> rows(const json& j) {
 
 Displacement displacement(const json& j) {
   Displacement d;
-  d.label = text(at(j, "label"));
-  d.from = text(at(j, "from"));
-  d.to = text(at(j, "to"));
-  const json& h = at(j, "histogram");
-  d.histEdges = numbers(at(h, "bin_edges"));
-  d.histCounts = numbers(at(h, "counts"));
-  const json& m = at(j, "map");
-  d.rEdges = numbers(at(m, "r_edges"));
-  d.zEdges = numbers(at(m, "z_edges"));
-  d.meanDz = rows(at(m, "mean_dz"));
-  if (!text(at(at(m, "mean_dz"), "unit")).empty()) d.unit = text(at(at(m, "mean_dz"), "unit"));
-  d.selection = at(j, "selection");
+  d.label = text(member(j, "label"));
+  d.from = text(member(j, "from"));
+  d.to = text(member(j, "to"));
+  const json& h = member(j, "histogram");
+  d.histEdges = numbers(member(h, "bin_edges"));
+  d.histCounts = numbers(member(h, "counts"));
+  const json& m = member(j, "map");
+  d.rEdges = numbers(member(m, "r_edges"));
+  d.zEdges = numbers(member(m, "z_edges"));
+  d.meanDz = rows(member(m, "mean_dz"));
+  if (!text(member(member(m, "mean_dz"), "unit")).empty()) d.unit = text(member(member(m, "mean_dz"), "unit"));
+  d.selection = member(j, "selection");
   return d;
 }
 
 Run run(const json& j) {
   Run r;
-  r.label = text(at(j, "label"));
-  r.wallVelocity = quantity(at(j, "wall_velocity"));
-  r.moveTime = quantity(at(j, "move_time"));
-  r.moveDistance = quantity(at(j, "move_distance"));
-  if (at(j, "snapshots").is_array())
-    for (const json& s : at(j, "snapshots")) r.snapshots.push_back(snapshot(s));
-  const json& se = at(j, "series");
-  r.series.time = numbers(at(se, "time"));
-  r.series.wallDistance = numbers(at(se, "wall_distance"));
-  r.series.apparentMass = numbers(at(se, "apparent_mass"));
-  r.series.saturationStress = numbers(at(se, "saturation_stress"));
-  r.series.height = numbers(at(se, "height"));
-  r.series.kineticEnergy = numbers(at(se, "kinetic_energy"));
-  if (at(se, "phase").is_array())
-    for (const json& ph : at(se, "phase")) r.series.phase.push_back(text(ph));
-  if (at(j, "displacements").is_array())
-    for (const json& d : at(j, "displacements")) r.displacements.push_back(displacement(d));
+  r.label = text(member(j, "label"));
+  r.wallVelocity = quantity(member(j, "wall_velocity"));
+  r.moveTime = quantity(member(j, "move_time"));
+  r.moveDistance = quantity(member(j, "move_distance"));
+  if (member(j, "snapshots").is_array())
+    for (const json& s : member(j, "snapshots")) r.snapshots.push_back(snapshot(s));
+  const json& se = member(j, "series");
+  r.series.time = numbers(member(se, "time"));
+  r.series.wallDistance = numbers(member(se, "wall_distance"));
+  r.series.apparentMass = numbers(member(se, "apparent_mass"));
+  r.series.saturationStress = numbers(member(se, "saturation_stress"));
+  r.series.height = numbers(member(se, "height"));
+  r.series.kineticEnergy = numbers(member(se, "kinetic_energy"));
+  if (member(se, "phase").is_array())
+    for (const json& ph : member(se, "phase")) r.series.phase.push_back(text(ph));
+  if (member(j, "displacements").is_array())
+    for (const json& d : member(j, "displacements")) r.displacements.push_back(displacement(d));
   return r;
 }
 
 }  // namespace
 
+const json& member(const json& j, const char* key) {
+  static const json kNull;
+  if (j.is_object()) {
+    auto it = j.find(key);
+    if (it != j.end()) return *it;
+  }
+  return kNull;
+}
+
+std::string text(const json& j) {
+  if (j.is_string()) return j.get<std::string>();
+  if (j.is_number()) return j.dump();
+  return {};
+}
+
+bool flag(const json& j) { return j.is_boolean() && j.get<bool>(); }
+
 double number(const json& j) {
   if (j.is_number()) return j.get<double>();
   if (j.is_object()) {
-    const json& v = at(j, "value");
+    const json& v = member(j, "value");
     if (v.is_number()) return v.get<double>();
   }
   return kNaN;
 }
 
 std::vector<double> numbers(const json& j) {
-  const json& a = j.is_object() ? at(j, "values") : j;
+  const json& a = j.is_object() ? member(j, "values") : j;
   std::vector<double> out;
   if (!a.is_array()) return out;
   out.reserve(a.size());
@@ -162,38 +164,41 @@ std::vector<double> numbers(const json& j) {
   return out;
 }
 
-StudyResult readStudyResult(const std::filesystem::path& path) {
+json readResultJson(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw RenderError("cannot open " + path.string());
   json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object())
     throw RenderError(path.string() + " is not a JSON object");
+  return j;
+}
 
+StudyResult studyResultFrom(const json& j) {
   StudyResult r;
-  r.schemaVersion = at(j, "schema_version").is_number_integer() ? at(j, "schema_version").get<int>() : 0;
-  r.study = text(at(j, "study"));
-  r.preset = text(at(j, "preset"));
-  r.config = at(j, "config");
-  r.provenance = at(j, "provenance");
-  r.summary = at(j, "summary");
-  r.packingJson = at(j, "packing");
-  if (at(r.packingJson, "snapshot").is_object()) r.packing = snapshot(at(r.packingJson, "snapshot"));
-  if (at(j, "runs").is_array())
-    for (const json& run_ : at(j, "runs")) r.runs.push_back(run(run_));
-  if (at(r.summary, "runs").is_array())
-    for (const json& s : at(r.summary, "runs")) {
+  r.schemaVersion = member(j, "schema_version").is_number_integer() ? member(j, "schema_version").get<int>() : 0;
+  r.study = text(member(j, "study"));
+  r.preset = text(member(j, "preset"));
+  r.config = member(j, "config");
+  r.provenance = member(j, "provenance");
+  r.summary = member(j, "summary");
+  r.packingJson = member(j, "packing");
+  if (member(r.packingJson, "snapshot").is_object()) r.packing = snapshot(member(r.packingJson, "snapshot"));
+  if (member(j, "runs").is_array())
+    for (const json& run_ : member(j, "runs")) r.runs.push_back(run(run_));
+  if (member(r.summary, "runs").is_array())
+    for (const json& s : member(r.summary, "runs")) {
       SummaryRun sr;
-      sr.label = text(at(s, "label"));
-      sr.wallVelocity = quantity(at(s, "wall_velocity"));
-      sr.initialSaturationStress = quantity(at(s, "initial_saturation_stress"));
-      sr.stopSaturationStress = quantity(at(s, "stop_saturation_stress"));
-      sr.finalApparentMass = quantity(at(s, "final_apparent_mass"));
-      sr.minSaturationStress = quantity(at(s, "min_saturation_stress"));
-      sr.minSaturationWallDistance = quantity(at(s, "min_saturation_wall_distance"));
-      sr.finalSaturationStress = quantity(at(s, "final_saturation_stress"));
-      sr.finalKappa = quantity(at(s, "final_kappa"));
-      sr.finalL = quantity(at(s, "final_l"));
-      sr.heightChangePercent = quantity(at(s, "height_change_percent"));
+      sr.label = text(member(s, "label"));
+      sr.wallVelocity = quantity(member(s, "wall_velocity"));
+      sr.initialSaturationStress = quantity(member(s, "initial_saturation_stress"));
+      sr.stopSaturationStress = quantity(member(s, "stop_saturation_stress"));
+      sr.finalApparentMass = quantity(member(s, "final_apparent_mass"));
+      sr.minSaturationStress = quantity(member(s, "min_saturation_stress"));
+      sr.minSaturationWallDistance = quantity(member(s, "min_saturation_wall_distance"));
+      sr.finalSaturationStress = quantity(member(s, "final_saturation_stress"));
+      sr.finalKappa = quantity(member(s, "final_kappa"));
+      sr.finalL = quantity(member(s, "final_l"));
+      sr.heightChangePercent = quantity(member(s, "height_change_percent"));
       r.summaryRuns.push_back(sr);
     }
   return r;

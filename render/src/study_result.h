@@ -86,9 +86,18 @@ struct StudyResult {
   std::vector<SummaryRun> summaryRuns;
 };
 
-// Throws RenderError when the file is missing or not JSON at all; everything else is lenient.
-StudyResult readStudyResult(const std::filesystem::path& resultJson);
+// result.json as JSON. Throws RenderError when the file is missing or not a JSON object.
+nlohmann::json readResultJson(const std::filesystem::path& resultJson);
 
+// The sweep and pour studies' fields; lenient: anything missing or malformed is left empty.
+StudyResult studyResultFrom(const nlohmann::json& result);
+
+// j[key], or null when j is not an object or has no such key.
+const nlohmann::json& member(const nlohmann::json& j, const char* key);
+// A string, or a number as its JSON text; anything else gives "".
+std::string text(const nlohmann::json& j);
+// True for JSON true only: a missing or malformed flag counts as not set.
+bool flag(const nlohmann::json& j);
 // Quantity-or-number: {"value": x}, x, or null / anything else -> NaN.
 double number(const nlohmann::json& j);
 // {"values": [...]}, or a bare array; null entries -> NaN.

@@ -13,6 +13,7 @@ add_executable(render_tests
   test_particles.cpp
   test_plots.cpp
   test_study.cpp
+  test_tradeoff.cpp
 )
 target_link_libraries(render_tests PRIVATE silodem_render GTest::gtest_main nlohmann_json::nlohmann_json)
 # The GLEW overrides of silodem_render must be exported from the executable (docs/rendering.md).

@@ -1,8 +1,11 @@
 #pragma once
-// Test helpers: a temporary folder that cleans up after itself, and tiny synthetic data.
+// Test helpers: a temporary folder that cleans up after itself, reading a file whole, and tiny
+// synthetic data.
 
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -28,6 +31,14 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The whole of a (small) text file, e.g. a report.
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 #include <cmath>
 #include <vector>

@@ -18,13 +18,6 @@ using namespace silodem::render;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 bool has(const std::vector<fs::path>& files, const std::string& name) {
   return std::any_of(files.begin(), files.end(), [&](const fs::path& p) { return p.filename() == name; });
 }
