@@ -65,7 +65,8 @@ struct TradeoffConfig {
   double settle_threshold = 1e-7;  // mgd per grain, for the packing and the relaxation
   double relax_max_time = 20;      // tau
   // The grids (the base value of each is added where missing). Empty: that sweep is skipped.
-  std::vector<double> dts{2e-5, 5e-5, 1e-4, 2e-4, 4.5e-4, 1e-3};
+  // Up to 0.95 of the stability limit 2/omega_0 = 3.16e-3 tau at k_n = 2e5: where dt breaks.
+  std::vector<double> dts{2e-5, 5e-5, 1e-4, 2e-4, 4.5e-4, 1e-3, 2e-3, 3e-3};
   std::vector<double> kns{2e5, 2e4, 2e3};
   std::vector<double> skins{0.1, 0.3, 0.6};
   std::vector<double> settle_thresholds{1e-5, 1e-6, 1e-7, 1e-8};
