@@ -25,6 +25,7 @@
 #include <limits>
 #include <string>
 
+#include "number_text.h"
 #include "silodem/render/png_output.h"
 
 namespace silodem::render::detail {
@@ -106,19 +107,6 @@ void fixAxis(vtkAxis* axis, const std::array<double, 2>& r, bool log) {
     axis->SetUnscaledRange(r[0], r[1]);
   else
     axis->SetRange(r[0], r[1]);
-}
-
-std::string tickLabel(double v, double step) {
-  char buf[48];
-  if (std::abs(v) < 1e-9 * step) v = 0.0;  // no "-0.000"
-  const double mag = std::max(std::abs(v), step);
-  if (mag >= 1e5 || step < 1e-4) {
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-  } else {
-    const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  }
-  return buf;
 }
 
 // Pattern of on/off lengths, in multiples of the line width; starts "on".
@@ -210,14 +198,17 @@ void niceTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, boo
         step = m * p;
         break;
       }
+    std::vector<double> ticks;
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+      ticks.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
     vtkNew<vtkDoubleArray> positions;
     vtkNew<vtkStringArray> labels;
     std::size_t longest = 0;
-    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
-      const std::string label = tickLabel(v, step);
-      positions->InsertNextValue(std::abs(v) < 1e-9 * step ? 0.0 : v);
-      labels->InsertNextValue(label);
-      longest = std::max(longest, label.size());
+    const std::vector<std::string> texts = tickLabels(ticks, step);
+    for (std::size_t i = 0; i < ticks.size(); ++i) {
+      positions->InsertNextValue(ticks[i]);
+      labels->InsertNextValue(texts[i]);
+      longest = std::max(longest, texts[i].size());
     }
     const double count = double(positions->GetNumberOfTuples());
     const double need = horizontal ? count * (0.62 * font * longest + 1.2 * font) : count * 2.0 * font;
