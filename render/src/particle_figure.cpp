@@ -25,6 +25,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "panel_captions.h"
 #include "silodem/render/png_output.h"
 #include "silodem/render/render_error.h"
 #include "text_style.h"
@@ -141,6 +142,8 @@ struct Layout {
   int title = 0, label = 0, legend = 0, axis = 0, right = 0;
   int fontTitle = 0, fontLabel = 0, fontLegend = 0, fontAxis = 0;
   int legendRows = 1;
+  double pw = 0.0, x0 = 0.0;       // width of a panel, left of panel 0
+  detail::PanelCaptions captions;  // fitted to the panel width
   double panelWidth() const { return double(width - axis - right); }
   double panelHeight() const { return double(height - title - label - legend); }
 };
@@ -169,8 +172,9 @@ std::vector<std::pair<double, int>> legendPlaces(const std::vector<int>& cats, c
   return places;
 }
 
-Layout layoutFor(const std::vector<ParticleSnapshot>& snaps, const ParticleFigureOptions& o,
-                 const Extent& e, const std::vector<int>& legendCats) {
+// The layout for captions of `labelLines` lines.
+Layout frameFor(const std::vector<ParticleSnapshot>& snaps, const ParticleFigureOptions& o, const Extent& e,
+                const std::vector<int>& legendCats, int labelLines) {
   const std::size_t panels = std::max<std::size_t>(snaps.size(), 1);
   // The half packing seen side-on, plus a margin for the wall lines.
   const double aspect = (e.zHi - e.zLo) * 1.03 / (2.0 * e.radius * 1.12);  // height / width
@@ -183,8 +187,6 @@ Layout layoutFor(const std::vector<ParticleSnapshot>& snaps, const ParticleFigur
   L.fontLabel = int(24 * f);
   L.fontLegend = int(24 * f);
   L.fontAxis = int(22 * f);
-  int labelLines = 1;
-  for (const auto& s : snaps) labelLines = std::max(labelLines, textLines(s.label));
   L.title = o.title.empty() ? int(0.8 * L.fontTitle) : int(2.2 * L.fontTitle);
   L.label = int((0.9 + 1.35 * labelLines) * L.fontLabel);
   L.axis = int(5.5 * L.fontAxis);
@@ -224,6 +226,35 @@ Layout layoutFor(const std::vector<ParticleSnapshot>& snaps, const ParticleFigur
   if (L.panelHeight() < 50 || L.panelWidth() < 20 * double(panels))
     throw RenderError("particle figure: " + std::to_string(width) + "x" + std::to_string(height) +
                       " px leaves no room for " + std::to_string(panels) + " panel(s)");
+  // Panels no wider than the packing needs; the axis and panels are centred as a group when
+  // the image is wider (room kept for title and legend).
+  const double needed = L.panelHeight() * 2.0 * e.radius * 1.12 / ((e.zHi - e.zLo) * 1.03);
+  L.pw = std::min(L.panelWidth() / double(panels), std::max(needed, 1.0));
+  L.x0 = L.axis + 0.5 * (L.panelWidth() - L.pw * double(panels));
+  return L;
+}
+
+Layout layoutFor(const std::vector<ParticleSnapshot>& snaps, const ParticleFigureOptions& o,
+                 const Extent& e, const std::vector<int>& legendCats) {
+  std::vector<std::string> labels;
+  int labelLines = 1;
+  for (const auto& s : snaps) {
+    labels.push_back(s.label);
+    labelLines = std::max(labelLines, textLines(s.label));
+  }
+  // Wrapped captions need a taller band, which can narrow the panels and wrap them further:
+  // a few rounds settle it (the lines only grow).
+  Layout L;
+  for (int round = 0; round < 4; ++round) {
+    L = frameFor(snaps, o, e, legendCats, labelLines);
+    // Neighbours keep half an em apart; a lone panel's caption may use the image's width.
+    const double centre = L.x0 + 0.5 * L.pw;
+    const double room = snaps.size() > 1 ? L.pw - 0.5 * L.fontLabel
+                                         : 2.0 * std::min(centre, L.width - centre) - L.fontLabel;
+    L.captions = detail::fitPanelCaptions(labels, room, L.fontLabel, std::max(12, int(0.6 * L.fontLabel)));
+    if (L.captions.lines <= labelLines) break;
+    labelLines = L.captions.lines;
+  }
   return L;
 }
 
@@ -369,11 +400,7 @@ ParticleFigureInfo renderParticleStrip(const std::vector<ParticleSnapshot>& snap
   const std::size_t panels = snaps->size();
   const double ph = L.panelHeight();
   const double y0 = L.legend;  // bottom of the panels, pixels
-  // Panels no wider than the packing needs; the axis and panels are centred as a group when
-  // the image is wider (room kept for title and legend).
-  const double needed = ph * 2.0 * e.radius * 1.12 / ((e.zHi - e.zLo) * 1.03);
-  const double pw = std::min(L.panelWidth() / double(panels), std::max(needed, 1.0));
-  const double x0 = L.axis + 0.5 * (L.panelWidth() - pw * double(panels));  // left of panel 0
+  const double pw = L.pw, x0 = L.x0;
 
   // One orthographic camera for all panels, so that heights compare across snapshots.
   const double zc = 0.5 * (e.zLo + e.zHi);
@@ -408,9 +435,15 @@ ParticleFigureInfo renderParticleStrip(const std::vector<ParticleSnapshot>& snap
   overlay->SetLayer(1);
   overlay->SetInteractive(0);
   if (!o.title.empty()) overlay->AddActor2D(text(o.title, L.fontTitle, true, W / 2, H - L.title / 2.0, 1));
-  for (std::size_t p = 0; p < panels; ++p)
-    overlay->AddActor2D(text((*snaps)[p].label, L.fontLabel, false, x0 + (p + 0.5) * pw,
-                             y0 + ph + L.label / 2.0, 1));
+  for (std::size_t p = 0; p < panels; ++p) {
+    const double cx = x0 + (p + 0.5) * pw, cy = y0 + ph + L.label / 2.0;
+    auto caption = text(L.captions.texts[p], L.captions.font, false, cx, cy, 1);
+    const auto box = detail::textBox(caption->GetTextProperty(), L.captions.texts[p]);
+    info.captions.push_back({int(std::floor(cx)) + box[0], int(std::floor(cy)) + box[2],
+                             int(std::floor(cx)) + box[1] + 1, int(std::floor(cy)) + box[3] + 1});
+    overlay->AddActor2D(caption);
+  }
+  info.captionFont = L.captions.font;
 
   // The z axis, left of the first panel, on the camera's own mapping of z to pixels. It spans
   // the round values inside the packing's range: VTK's own label adjustment would change the

@@ -1,9 +1,13 @@
 #include "text_style.h"
 
+#include <vtkStdString.h>
 #include <vtkTextProperty.h>
+#include <vtkTextRenderer.h>
 
 #include <algorithm>
 #include <filesystem>
+
+#include "silodem/render/render_error.h"
 
 namespace silodem::render::detail {
 
@@ -44,6 +48,17 @@ void setFont(vtkTextProperty* text, int size, bool bold) {
   text->SetItalic(false);
   text->SetShadow(false);
   text->SetColor(0.1, 0.1, 0.1);
+}
+
+std::array<int, 4> textBox(vtkTextProperty* text, const std::string& s) {
+  std::array<int, 4> box{0, 0, 0, 0};
+  if (!text || s.empty()) return box;
+  // vtkTextActor renders at its window's DPI, which nothing here changes from VTK's 72.
+  constexpr int kWindowDpi = 72;
+  vtkTextRenderer* renderer = vtkTextRenderer::GetInstance();
+  if (!renderer || !renderer->GetBoundingBox(text, vtkStdString(s), box.data(), kWindowDpi))
+    throw RenderError("cannot measure the text '" + s + "': no FreeType text renderer");
+  return box;
 }
 
 std::string sym(const std::string& unicode, const std::string& ascii) {

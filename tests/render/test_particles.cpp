@@ -1,18 +1,28 @@
-// Particle renders (the paper's Fig. 1): cut packing, category colours, strips.
+// Particle renders (the paper's Fig. 1): cut packing, category colours, strips and their captions.
 
 #include <gtest/gtest.h>
+#include <vtkNew.h>
+#include <vtkTextProperty.h>
 
 #include <chrono>
 #include <filesystem>
 #include <limits>
+#include <string>
+#include <vector>
 
+#include "panel_captions.h"
 #include "silodem/render/image_check.h"
 #include "silodem/render/offscreen_context.h"
 #include "silodem/render/particle_figure.h"
 #include "test_fixture.h"
+#include "text_style.h"
 
 namespace fs = std::filesystem;
 using namespace silodem::render;
+using silodem::render::detail::fitPanelCaptions;
+using silodem::render::detail::PanelCaptions;
+using silodem::render::detail::setFont;
+using silodem::render::detail::textBox;
 
 namespace {
 
@@ -115,4 +125,69 @@ TEST(Particles, EmptyAndOddSnapshotsStillDraw) {
   EXPECT_NO_THROW(renderParticleStrip({empty, odd}, opt, dir.path() / "odd.png", &context()));
   EXPECT_NO_THROW(renderParticleStrip({}, opt, dir.path() / "none.png", &context()));
   EXPECT_TRUE(fs::exists(dir.path() / "odd.png"));
+}
+
+// Captions as the study writes them, long enough to run into each other over six panels.
+TEST(Particles, CaptionsFitTheirPanelWidth) {
+  const std::vector<std::string> captions{"moving-5\nt = 2.5 \u03c4, wall +0.25 d",
+                                          "relaxed\nt = 12.5 \u03c4, wall +0.5 d"};
+  const PanelCaptions roomy = fitPanelCaptions(captions, 1000.0, 24, 14);
+  EXPECT_EQ(roomy.texts, captions);  // fits as it is: left alone
+  EXPECT_EQ(roomy.font, 24);
+  EXPECT_EQ(roomy.lines, 2);
+
+  const PanelCaptions narrow = fitPanelCaptions(captions, 200.0, 24, 14);
+  EXPECT_EQ(narrow.texts[0], "moving-5\nt = 2.5 \u03c4,\nwall +0.25 d");  // broken after the comma
+  EXPECT_EQ(narrow.lines, 3);
+  EXPECT_GE(narrow.font, 14);
+  vtkNew<vtkTextProperty> property;
+  setFont(property, narrow.font);
+  for (const std::string& text : narrow.texts) {
+    std::size_t from = 0;
+    for (std::size_t to = 0; to != std::string::npos; from = to + 1) {
+      to = text.find('\n', from);
+      const std::string line = text.substr(from, to == std::string::npos ? std::string::npos : to - from);
+      const auto box = textBox(property, line);
+      EXPECT_LE(box[1] - box[0], 200) << line;
+    }
+  }
+}
+
+// Six panels, as a strip of a long run has: every caption is drawn apart from its neighbours,
+// in a readable size, and the pixels between them are blank.
+TEST(Particles, SixPanelStripCaptionsDoNotOverlap) {
+  TempDir dir("strip6");
+  const SyntheticPacking p = makePacking(6.0, 30.0);
+  const std::vector<std::pair<double, double>> bands{{6.0, 10.0}};
+  const char* names[] = {"start", "moving-2", "moving-4", "moving-5", "moving-7", "relaxed"};
+  const char* whens[] = {"t = 0 \u03c4, wall 0 d",        "t = 1 \u03c4, wall +0.1 d",
+                         "t = 2 \u03c4, wall +0.2 d",     "t = 2.5 \u03c4, wall +0.25 d",
+                         "t = 4 \u03c4, wall +0.4 d",     "t = 1.25e+03 \u03c4, wall +0.5 d"};
+  std::vector<ParticleSnapshot> snaps;
+  for (int k = 0; k < 6; ++k)
+    snaps.push_back(snapshotOf(p, std::string(names[k]) + "\n" + whens[k], bands, 0.1 * k));
+  ParticleFigureOptions opt;
+  opt.title = "Packing during and after the wall movement";
+  opt.cylinderRadius = 6.0;
+  const fs::path png = dir.path() / "strip6.png";
+  const ParticleFigureInfo info = renderParticleStrip(snaps, opt, png, &context());
+  ASSERT_EQ(info.captions.size(), 6u);
+  EXPECT_GE(info.captionFont, 12);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const PixelBox& b = info.captions[k];
+    EXPECT_GE(b.x0, 0);
+    EXPECT_LE(b.x1, info.width);
+    EXPECT_LE(b.y1, info.height);
+    // Ink where the caption is said to be: the box is where the text went.
+    const ImageStats inside = inspectPng(png, b);
+    EXPECT_FALSE(inside.uniform) << "caption " << k;
+    if (k == 0) continue;
+    const PixelBox& a = info.captions[k - 1];
+    EXPECT_LT(a.x1, b.x0) << "captions " << k - 1 << " and " << k << " overlap";
+    // Blank between the two, over the height of both: no glyph strays out of its box.
+    const PixelBox gap{a.x1, std::min(a.y0, b.y0), b.x0, std::max(a.y1, b.y1)};
+    const ImageStats between = inspectPng(png, gap);
+    EXPECT_TRUE(between.uniform) << "ink between captions " << k - 1 << " and " << k;
+    EXPECT_GT(between.meanBrightness, 250.0);
+  }
 }

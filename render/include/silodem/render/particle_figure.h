@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "silodem/render/colour.h"
+#include "silodem/render/image_check.h"
 
 namespace silodem::render {
 
@@ -61,6 +62,10 @@ struct ParticleFigureInfo {
   int width = 0, height = 0;
   std::size_t drawn = 0;                  // particles in the cut half, all panels
   std::vector<std::size_t> perCategory;   // drawn per category index (0 rest, 1 base, 2.. bands)
+  // Each panel's caption as drawn: the box its text covers, and the one font size of them all.
+  // Long captions are wrapped after commas and set smaller to fit over their panel.
+  std::vector<PixelBox> captions;
+  int captionFont = 0;
 };
 
 // Throws RenderError if the picture cannot be made. Empty snapshots draw an empty panel with
