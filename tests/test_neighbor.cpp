@@ -7,6 +7,7 @@
 
 #include "neighbor_list.h"
 #include "silodem/engine/simulation.h"
+#include "free_space.h"
 #include "silodem/studies/scenes.h"
 
 using namespace silodem;
@@ -97,4 +98,40 @@ TEST(NeighborList, HistorySurvivesRebuilds) {
   for (const ContactRecord& r : a.contacts())
     if (r.kind == ContactKind::Pair && r.ft > 1e-3 * r.fn) ++sticking;
   EXPECT_GT(sticking, 50);  // the scene really exercises tangential springs
+}
+
+// A state saved under one skin and continued under a smaller one (the tradeoff's skin sweep):
+// the saved list may hold a touching pair that a list of the smaller skin, built from the same
+// saved positions, would not, so the list is rebuilt from the positions now and every spring
+// of a touching pair is kept.
+TEST(NeighborList, StateSavedUnderOneSkinContinuesUnderAnother) {
+  SceneConfig c = silodem::testing::freeSpace();
+  c.skin = 1.0;
+  // Listed at a gap of 0.8 d; each grain moves ~0.41 d (under half the skin) before they touch,
+  // obliquely, so the contact has a tangential spring, and no rebuild happens in between.
+  Simulation wide(c);
+  wide.addParticle({-0.9, 0, 0}, 0.5, 1, false, {0.5, 0.1, 0});
+  wide.addParticle({0.9, 0, 0}, 0.5, 1, false, {-0.5, -0.1, 0});
+  ASSERT_TRUE(wide.step(1));
+  const int64_t builds = wide.rebuildCount();
+  ASSERT_TRUE(wide.step(8149));  // they touch at t = 0.813 tau (offset 0.16 d sideways by then)
+  ASSERT_EQ(wide.rebuildCount(), builds);
+  const EngineState st = wide.saveState();
+  ASSERT_EQ(st.pairSprings.size(), 1u);
+  ASSERT_GT(norm(st.pairSprings[0].s), 0);
+  SceneConfig narrowCfg = c;
+  narrowCfg.skin = 0.05;
+  Simulation narrow(narrowCfg);
+  ASSERT_NO_THROW(narrow.loadState(st));
+  // The same spring (tangential elastic energy) and contact.
+  EXPECT_DOUBLE_EQ(narrow.elasticEnergy(), wide.elasticEnergy());
+  ASSERT_EQ(narrow.contacts().size(), 1u);
+  // And the bounce ends alike: the same pair force on the same two grains.
+  ASSERT_TRUE(wide.step(500));
+  ASSERT_TRUE(narrow.step(500));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(narrow.particles().vel[i].x, wide.particles().vel[i].x);
+    EXPECT_DOUBLE_EQ(narrow.particles().vel[i].y, wide.particles().vel[i].y);
+    EXPECT_DOUBLE_EQ(narrow.particles().omega[i].z, wide.particles().omega[i].z);
+  }
 }

@@ -525,28 +525,47 @@ void Simulation::loadState(const EngineState& st) {
     if (st.sideWallSprings.size() == n) s.wallShear = st.sideWallSprings;
     if (st.floorSprings.size() == n) s.floorShear = st.floorSprings;
   }
-  s.list = NeighborList{};
-  s.list.keepShear = s.pairFriction;
-  s.list.listImmobilePairs = s.cfg.extraWork.immobilePairs;
+  auto freshList = [&] {
+    s.list = NeighborList{};
+    s.list.keepShear = s.pairFriction;
+    s.list.listImmobilePairs = s.cfg.extraWork.immobilePairs;
+  };
+  // Puts the saved springs on their list entries. A spring whose pair is not listed is refused,
+  // unless `dropSeparated` and the pair does not touch: its force is zero and the next step
+  // would clear it anyway.
+  auto attachSprings = [&](bool dropSeparated) {
+    if (!s.pairFriction) return true;
+    for (const EngineState::PairSpring& ps : st.pairSprings) {
+      if (ps.i < 0 || static_cast<size_t>(ps.i) >= n || ps.j < 0 || static_cast<size_t>(ps.j) >= n)
+        throw std::invalid_argument("engine state: spring refers to a missing particle");
+      bool found = false;
+      for (int e = s.list.offsets[ps.i]; e < s.list.offsets[ps.i + 1]; ++e)
+        if (s.list.partner[e] == ps.j) { s.list.shear[e] = ps.s; found = true; break; }
+      if (found) continue;
+      if (!dropSeparated) return false;
+      if (norm(s.p.pos[ps.i] - s.p.pos[ps.j]) < s.p.radius[ps.i] + s.p.radius[ps.j])
+        throw std::invalid_argument("engine state: spring of a touching pair not in the neighbour list");
+    }
+    return true;
+  };
+  freshList();
+  // Rebuild from the positions of the saved list so the entry order, and with it the summation
+  // order, matches the run that saved this state: the continuation is then bit-identical.
+  bool attached = false;
   if (st.buildPos.size() == n) {
-    // Rebuild from the positions of the saved list so the entry order, and with it the
-    // summation order, matches the run that saved this state.
     std::vector<Vec3> from = st.buildPos;
     s.rebuild(from);
-    if (s.pairFriction) {
-      for (const EngineState::PairSpring& ps : st.pairSprings) {
-        if (ps.i < 0 || static_cast<size_t>(ps.i) >= n)
-          throw std::invalid_argument("engine state: spring refers to a missing particle");
-        bool found = false;
-        for (int e = s.list.offsets[ps.i]; e < s.list.offsets[ps.i + 1]; ++e)
-          if (s.list.partner[e] == ps.j) { s.list.shear[e] = ps.s; found = true; break; }
-        if (!found) throw std::invalid_argument("engine state: spring of a pair not in the neighbour list");
-      }
-    }
-    s.list.builds = st.rebuildCount;
-  } else {
-    s.listDirty = true;
+    attached = attachSprings(false);
   }
+  if (!attached) {
+    // No saved list, or one a larger skin made (a state continued under another skin): the
+    // list from the positions now holds every touching pair, which is all a spring needs.
+    freshList();
+    std::vector<Vec3> from = s.p.pos;
+    s.rebuild(from);
+    attachSprings(true);
+  }
+  s.list.builds = st.rebuildCount;
 }
 
 }  // namespace silodem
