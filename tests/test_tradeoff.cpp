@@ -236,6 +236,8 @@ TEST(TradeoffRecommendations, CountOnlySettingsSurelyWithinTheTolerance) {
   const std::string l = kappaLine(r, 0.05);
   EXPECT_NE(l.find("dt at most 0.0002 tau"), std::string::npos) << l;
   EXPECT_NE(l.find("dt = 0.0004 tau is off by 4 % +- 2 %: undecided at this precision"), std::string::npos) << l;
+  // ...and where the grid surely breaks it.
+  EXPECT_NE(l.find("undecided at this precision; surely not 0.0008 tau: off by 30 % +- 2 %)"), std::string::npos) << l;
   // Surely beyond: not called undecided.
   const json r2 = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.2, 0.01}});
   const std::string l2 = kappaLine(r2, 0.05);

@@ -595,7 +595,11 @@ json paretoFronts(const json& runs) {
     struct P { double cost, err; std::string tag; };
     std::vector<P> pts;
     for (const json& r : runs) {
-      if (r["sweep"] == "replica" || r["status"] != "ok" || r.contains("same_run_as")) continue;
+      // A reference (error 0 by definition) and the skin sweep (errors against the base skin,
+      // which equal it to the bit) say nothing about accuracy; replicas are not settings.
+      if (r["sweep"] == "replica" || r["sweep"] == "skin" || r["status"] != "ok" || r.contains("same_run_as") ||
+          r.value("reference", false))
+        continue;
       const json& e = r["errors"];
       if (!e.contains(q.key) || e[q.key].is_null()) continue;
       pts.push_back({r["wall_seconds"]["value"].get<double>(), e[q.key].get<double>(), r["tag"]});
@@ -991,7 +995,18 @@ std::vector<std::string> tradeoffRecommendations(const nlohmann::json& result, c
         else p += std::string(sd.accurateIsSmall ? " at most " : " at least ") + valueText(last);
         if (next) {
           const Verdict v = verdict(next);
-          p += " (" + describe(next) + (v == Verdict::Undecided ? ": undecided at this precision" : "") + ")";
+          p += " (" + describe(next) + (v == Verdict::Undecided ? ": undecided at this precision" : "");
+          // Where the setting surely breaks the tolerance, if the grid goes that far.
+          if (v != Verdict::Beyond) {
+            auto it = std::find(rs.begin(), rs.end(), next);
+            for (++it; it != rs.end(); ++it)
+              if (verdict(*it) == Verdict::Beyond) {
+                p += "; surely not " + valueText(*it) + ": off by " + pct(field(*it, "errors")) + " +- " +
+                     pct(2 * field(*it, "error_uncertainty"));
+                break;
+              }
+          }
+          p += ")";
         }
         parts.push_back(p);
       }
