@@ -595,13 +595,11 @@ json paretoFronts(const json& runs) {
     struct P { double cost, err; std::string tag; };
     std::vector<P> pts;
     for (const json& r : runs) {
-      // A reference (error 0 by definition) and the skin sweep (errors against the base skin,
-      // which equal it to the bit) say nothing about accuracy; replicas are not settings.
-      if (r["sweep"] == "replica" || r["sweep"] == "skin" || r["status"] != "ok" || r.contains("same_run_as") ||
-          r.value("reference", false))
-        continue;
+      if (r["sweep"] == "replica" || r["status"] != "ok" || r.contains("same_run_as")) continue;
       const json& e = r["errors"];
-      if (!e.contains(q.key) || e[q.key].is_null()) continue;
+      // An error of exactly 0 is a run equal to its reference (the reference itself, a skin):
+      // it says nothing about accuracy, and would end every front at no cost.
+      if (!e.contains(q.key) || e[q.key].is_null() || e[q.key].get<double>() == 0) continue;
       pts.push_back({r["wall_seconds"]["value"].get<double>(), e[q.key].get<double>(), r["tag"]});
     }
     std::sort(pts.begin(), pts.end(), [](const P& a, const P& b) { return a.cost < b.cost; });
