@@ -19,7 +19,9 @@
 //              k_n and gamma_n ~ sqrt(k_n) (which keeps the restitution); reference: the stiffest
 //   skin       from the base packing; reference: the base skin (results should not change at all)
 //   settle     one pour settled on to each threshold in turn (used for the relaxation too);
-//              reference: the smallest threshold
+//              reference: the smallest threshold. The base packing is that pour at the base
+//              threshold, so it depends on this sweep's loosest value (without the sweep the
+//              pour goes straight to the base threshold: another packing)
 //   size       one pour per N, R = R_0 (N/N_0)^(1/3) (fixed aspect); reference: the largest N;
 //              saturation stress, l and the maximum overlap are compared divided by R
 //   speed      from the base packing, all to the same wall distance; reference: the slowest
