@@ -7,10 +7,8 @@
 #include <filesystem>
 #include <memory>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
 
+#include "folder_lock.h"
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/json_units.h"
 #include "silodem/studies/pour.h"
@@ -99,30 +97,6 @@ ResolvedConfig checkpointConfig(const CheckpointData& cp, const std::string& sou
 }
 
 namespace {
-
-// One session at a time in a run folder: an advisory lock on the folder itself, which the
-// kernel drops however the process ends (SIGKILL included), so it never goes stale.
-class FolderLock {
- public:
-  explicit FolderLock(const std::string& dir) {
-    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ >= 0 && ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int e = errno;
-      ::close(fd_);
-      fd_ = -1;
-      if (e == EWOULDBLOCK)
-        throw StateFileError(dir + ": another silodem process is running in this folder; wait for it or stop it first");
-    }
-  }
-  ~FolderLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 // Resumed files may have been half-written when the run was killed: their temp files go.
 void removeTempFiles(const std::string& dir) {
@@ -300,8 +274,6 @@ nlohmann::json runStudy(const StudyConfig& cfg, const nlohmann::json& cfgJson, c
   // A grid of small runs, resumed run by run from its result.json (tradeoff.h).
   if (cfg.study == "tradeoff") {
     checkPackingFile(packingFile(cfgJson, opt.packingCache.empty() ? opt.outDir : opt.packingCache), cfgJson);
-    fs::create_directories(opt.outDir);
-    FolderLock lock(opt.outDir);
     return runTradeoff(cfg, cfgJson, opt);
   }
   return execute(cfg, cfgJson, opt, nullptr);

@@ -1,5 +1,7 @@
 #include "silodem/studies/tradeoff.h"
 
+#include "folder_lock.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -897,6 +899,8 @@ json Runner::run() {
 nlohmann::json runTradeoff(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& options,
                            const nlohmann::json* previous) {
   if (cfg.study != "tradeoff") throw StudyError("runTradeoff: the config is of study " + cfg.study);
+  std::filesystem::create_directories(options.outDir);
+  FolderLock lock(options.outDir);
   Runner r(cfg, cfgJson, options, previous);
   return r.run();
 }
