@@ -255,3 +255,40 @@ TEST(FitFailure, HydrostaticProfileHasNoDecayLength) {
   EXPECT_NE(j.reason.find("hydrostatic"), std::string::npos) << j.reason;
   EXPECT_NE(v.reason.find("hydrostatic"), std::string::npos) << v.reason;
 }
+
+// The stress under a wall moved down: the Janssen balance with the wall friction reversed.
+TEST(ReversedJanssen, SatisfiesTheReversedBalance) {
+  // d sigma / dD = rho g + sigma / l: checked by a central difference.
+  const double l = 6, D = 20, h = 1e-4;
+  const double slope = (reversedJanssenStress(D + h, kRho, kG, l) - reversedJanssenStress(D - h, kRho, kG, l)) / (2 * h);
+  EXPECT_NEAR(slope, kRho * kG + reversedJanssenStress(D, kRho, kG, l) / l, 1e-5 * slope);
+  EXPECT_EQ(reversedJanssenStress(-1, kRho, kG, l), 0);
+  // Near the top it is hydrostatic, as Janssen's is.
+  EXPECT_NEAR(reversedJanssenStress(1e-3, kRho, kG, l), kRho * kG * 1e-3, 1e-4 * kRho * kG * 1e-3);  // + D^2/(2l)
+}
+
+TEST(ReversedJanssen, RecoversTheGrowthLengthFromNoisyProfile) {
+  // Relative noise of 3 %: the slabs of a jammed pile scatter in proportion to their stress.
+  const double l = 6, z0 = 36;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> gauss(0, 1);
+  Profile p;
+  for (double depth = 0.5; depth < 33; depth += 1) {
+    p.z.push_back(z0 - depth);
+    p.sigma.push_back(reversedJanssenStress(depth, kRho, kG, l) * (1 + 0.03 * gauss(rng)));
+  }
+  ProfileFitSetup s = setupFor(z0);
+  s.cylinderRadius = 5;
+  const ProfileFit f = fitReversedJanssen(p.z, p.sigma, s);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_EQ(f.model, "janssen-reversed");
+  EXPECT_NEAR(f.l, l, 0.03 * l);
+  EXPECT_NEAR(f.kappa, 5 / (2 * kMuWall * l), 0.03 * f.kappa);
+  // A saturating (ordinary Janssen) profile is not of this form: either refused, or fitted far
+  // worse than the Janssen fit of the same data.
+  const Profile j = sample(janssen(12), 100, 90, kNoise, 3);
+  const ProfileFit r = fitReversedJanssen(j.z, j.sigma, setupFor(100));
+  const ProfileFit ok = fitJanssen(j.z, j.sigma, setupFor(100));
+  ASSERT_TRUE(ok.ok);
+  EXPECT_TRUE(!r.ok || r.rmsResidual > 10 * ok.rmsResidual) << r.l << " " << r.rmsResidual;
+}

@@ -13,6 +13,13 @@ double janssenStress(double depth, double rho, double l, double g) {
   return rho * g * l * -std::expm1(-depth / l);
 }
 
+double reversedJanssenStress(double depth, double rho, double l, double g) {
+  if (!std::isfinite(depth) || !std::isfinite(rho) || !std::isfinite(l) || !(l > 0.0))
+    return std::numeric_limits<double>::quiet_NaN();
+  if (depth <= 0.0) return 0.0;
+  return rho * g * l * std::expm1(depth / l);
+}
+
 double vanelClementStress(double depth, double rho, double l, double a, double g) {
   if (!std::isfinite(a)) return std::numeric_limits<double>::quiet_NaN();
   a = std::max(a, 0.0);

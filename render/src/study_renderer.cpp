@@ -336,11 +336,19 @@ class StudyFigures {
     return std::isfinite(top) ? top : kNaN;
   }
 
+  enum class FitForm { Janssen, VanelClement, Reversed };
+
+  static const char* fitName(FitForm form) {
+    return form == FitForm::VanelClement ? "Vanel-Clement" : form == FitForm::Reversed ? "reversed Janssen" : "Janssen";
+  }
+
   // A fit curve on the snapshot's depth axis: the fit's own z0 may differ from the height.
-  static Curve fitCurve(const Fit& f, bool vanelClement, double z0, double maxDepth, const Rgb& colour) {
+  static Curve fitCurve(const Fit& f, FitForm form, double z0, double maxDepth, const Rgb& colour) {
     Curve c;
     c.colour = colour;
-    c.line = vanelClement ? LineStyle::Dashed : LineStyle::Dotted;
+    c.line = form == FitForm::VanelClement ? LineStyle::Dashed
+             : form == FitForm::Reversed   ? LineStyle::DashDot
+                                           : LineStyle::Dotted;
     c.lineWidth = 2.5f;
     const double fz0 = std::isfinite(f.z0.value) ? f.z0.value : z0;
     const double rho = f.rho.value, l = f.l.value, a = f.a.value;
@@ -348,20 +356,29 @@ class StudyFigures {
     for (int i = 0; i <= n; ++i) {
       const double depth = maxDepth * i / n;
       const double fitDepth = depth + (fz0 - z0);
-      const double s = vanelClement ? vanelClementStress(fitDepth, rho, l, a) : janssenStress(fitDepth, rho, l);
+      const double s = form == FitForm::VanelClement ? vanelClementStress(fitDepth, rho, l, a)
+                       : form == FitForm::Reversed   ? reversedJanssenStress(fitDepth, rho, l)
+                                                     : janssenStress(fitDepth, rho, l);
       c.x.push_back(depth);
       c.y.push_back(s);
     }
     return c;
   }
 
-  static std::string fitText(const Fit& f, bool vanelClement) {
-    if (!f.ok) return std::string(vanelClement ? "Vanel-Clement" : "Janssen") + " fit failed" +
-                      (f.reason.empty() ? "" : " (" + f.reason + ")");
-    std::string t = std::string(vanelClement ? "Vanel-Clement" : "Janssen") + ": l = " + fmt(f.l.value) + " d";
-    if (vanelClement) t += ", a = " + fmt(f.a.value) + " d";
+  static std::string fitText(const Fit& f, FitForm form) {
+    if (!f.ok) return std::string(fitName(form)) + " fit failed" + (f.reason.empty() ? "" : " (" + f.reason + ")");
+    std::string t = std::string(fitName(form)) + ": l = " + fmt(f.l.value) + " d";
+    if (form == FitForm::VanelClement) t += ", a = " + fmt(f.a.value) + " d";
     t += ", " + kKappa + " = " + fmt(f.kappa.value);
     return t;
+  }
+
+  // The reversed form is shown only where it describes the profile better than Janssen's (after
+  // a downward wall movement); elsewhere it is a poor fit nobody asked to see.
+  static bool reversedFitsBetter(const Snapshot& s) {
+    const Fit& r = s.janssenReversed;
+    if (!r.present || !r.ok) return false;
+    return !s.janssen.ok || !(s.janssen.rms.value <= r.rms.value);
   }
 
   void stressFigure(const std::vector<const Snapshot*>& all, const std::string& file, const std::string& title,
@@ -377,7 +394,7 @@ class StudyFigures {
     for (std::size_t i : pickEvenly(snaps.size(), 10)) shown.push_back(snaps[i]);
 
     std::vector<Curve> curves, fits;
-    bool anyJanssen = false, anyVC = false;
+    bool anyJanssen = false, anyVC = false, anyReversed = false;
     std::string fitNotes;
     for (std::size_t k = 0; k < shown.size(); ++k) {
       const Snapshot& s = *shown[k];
@@ -393,13 +410,15 @@ class StudyFigures {
         if (std::isfinite(data.x.back()) && std::isfinite(data.y.back())) maxDepth = std::max(maxDepth, data.x.back());
       }
       curves.push_back(data);
-      for (const bool vc : {false, true}) {
-        const Fit& f = vc ? s.vanelClement : s.janssen;
-        if (!f.present) continue;
-        fitNotes += (fitNotes.empty() ? "" : "; ") + data.label + ": " + fitText(f, vc);
+      for (const FitForm form : {FitForm::Janssen, FitForm::VanelClement, FitForm::Reversed}) {
+        const Fit& f = form == FitForm::VanelClement ? s.vanelClement
+                       : form == FitForm::Reversed   ? s.janssenReversed
+                                                     : s.janssen;
+        if (!f.present || (form == FitForm::Reversed && !reversedFitsBetter(s))) continue;
+        fitNotes += (fitNotes.empty() ? "" : "; ") + data.label + ": " + fitText(f, form);
         if (!f.ok || maxDepth <= 0.0) continue;
-        fits.push_back(fitCurve(f, vc, z0, maxDepth, *data.colour));
-        (vc ? anyVC : anyJanssen) = true;
+        fits.push_back(fitCurve(f, form, z0, maxDepth, *data.colour));
+        (form == FitForm::VanelClement ? anyVC : form == FitForm::Reversed ? anyReversed : anyJanssen) = true;
       }
     }
     if (!anyFinitePoint(curves)) {
@@ -410,6 +429,8 @@ class StudyFigures {
     const Rgb grey{90, 90, 90};
     if (anyJanssen) curves.push_back(Curve{"Janssen fit", {}, {}, grey, LineStyle::Dotted, Marker::None, 2.5f, true});
     if (anyVC) curves.push_back(Curve{"Vanel-Clement fit", {}, {}, grey, LineStyle::Dashed, Marker::None, 2.5f, true});
+    if (anyReversed)
+      curves.push_back(Curve{"reversed Janssen fit", {}, {}, grey, LineStyle::DashDot, Marker::None, 2.5f, true});
 
     PlotFrame f;
     f.title = title;
@@ -418,7 +439,8 @@ class StudyFigures {
     f.xMin = 0.0;
     const std::string caption = "Vertical stress " + kSigmaZZ + " against depth below the surface z0 (virial slabs)"
                                 ", one curve a snapshot; fits where they converged: Janssen dotted, Vanel-Clement "
-                                "dashed, in the colour of their snapshot. " +
+                                "dashed, reversed Janssen (wall friction pointing down) dash-dotted where it fits "
+                                "better than Janssen, in the colour of their snapshot. " +
                                 (fitNotes.empty() ? std::string() : fitNotes + ".");
     figure(file, section, caption, [&](const fs::path& png) { renderLinePlot(curves, f, png, &gl()); });
   }

@@ -76,6 +76,7 @@ Snapshot snapshot(const json& j) {
   if (!text(member(member(sp, "sigma_zz"), "unit")).empty()) s.stress.sigmaUnit = text(member(member(sp, "sigma_zz"), "unit"));
   s.janssen = fit(member(j, "janssen"));
   s.vanelClement = fit(member(j, "vanel_clement"));
+  s.janssenReversed = fit(member(j, "janssen_reversed"));
   s.zeta = zeta(member(j, "zeta"));
   return s;
 }

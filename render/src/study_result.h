@@ -44,7 +44,7 @@ struct Snapshot {
   Quantity time, wallDistance, height, saturationStress, apparentMass, packingFraction, density;
   std::string particlesFile;  // relative to the result folder
   StressProfile stress;
-  Fit janssen, vanelClement;
+  Fit janssen, vanelClement, janssenReversed;
   Zeta zeta;
 };
 

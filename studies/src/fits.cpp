@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numeric>
 #include <sstream>
 
@@ -22,6 +23,8 @@ constexpr double kMaxLogL = 50;
 constexpr double kHydrostaticFactor = 100;
 // A decay length below this fraction of the depth span means the model collapsed onto zero.
 constexpr double kCollapseFactor = 1e-3;
+// exp(700) is near the largest double: the reversed form is clamped there, far beyond any pile.
+constexpr double kMaxReversedExponent = 700;
 const char* const kSingular = "parameters not determined by the data (singular J^T J)";
 
 std::string num(double v) {
@@ -126,6 +129,7 @@ struct ProfileFunctor {
   const Points& p;
   double rg;  // rho g
   bool vc;
+  bool reversed = false;  // the Janssen form with the wall friction reversed (x = [u])
 
   int values() const { return p.n(); }
   int inputs() const { return vc ? 2 : 1; }
@@ -139,7 +143,8 @@ struct ProfileFunctor {
     double av = a(x), lv = l(x);
     for (int k = 0; k < p.n(); ++k) {
       double model = vc ? vanelClementStress(p.depth[k], 1.0, rg, av, lv)
-                        : janssenStress(p.depth[k], 1.0, rg, lv);
+                        : reversed ? reversedJanssenStress(p.depth[k], 1.0, rg, lv)
+                                   : janssenStress(p.depth[k], 1.0, rg, lv);
       f[k] = model - p.sigma[k];
     }
     return 0;
@@ -153,7 +158,11 @@ struct ProfileFunctor {
     for (int k = 0; k < p.n(); ++k) {
       double D = p.depth[k];
       double da = 0, dl = 0;
-      if (D > 0 && D > av) {
+      if (reversed && D > 0) {
+        // d/dl of rg l (e^x - 1), x = D/l: rg (e^x - 1 - x e^x).
+        const double xx = std::min(D / lv, kMaxReversedExponent);
+        dl = rg * (std::expm1(xx) - xx * std::exp(xx));
+      } else if (D > 0 && D > av) {
         double xx = (D - av) / lv;
         double e = std::exp(-xx);
         da = rg * oneMinusExp(xx);
@@ -263,7 +272,35 @@ void checkDecayLength(ProfileFit& f) {
   }
 }
 
+// A one-length form (Janssen, reversed Janssen) fitted from each starting l, the lowest
+// residual kept; fills `out` and says in out.reason why it is not ok.
+void fitLength(const ProfileFunctor& functor, std::initializer_list<double> starts, const ProfileFitSetup& setup,
+               ProfileFit& out) {
+  Attempt best;
+  std::string lastStatus;
+  for (double l : starts) {
+    Eigen::VectorXd x(1);
+    x[0] = std::log(l);
+    Attempt at = minimizeFrom(functor, x, setup.maxEvaluations);
+    lastStatus = at.status;
+    if (at.converged && at.ssr < best.ssr) best = at;
+  }
+  if (!best.converged) {
+    out.reason = "did not converge (" + lastStatus + ")";
+    return;
+  }
+  bool regular = finish(functor, best, setup, out);
+  checkDecayLength(out);
+  if (out.reason.empty() && !regular) out.reason = kSingular;
+  out.ok = out.reason.empty();
+}
+
 }  // namespace
+
+double reversedJanssenStress(double depth, double rho, double g, double l) {
+  if (depth <= 0) return 0;
+  return rho * g * l * std::expm1(std::min(depth / l, kMaxReversedExponent));
+}
 
 double janssenStress(double depth, double rho, double g, double l) {
   if (depth <= 0) return 0;
@@ -288,23 +325,20 @@ ProfileFit fitJanssen(const std::vector<double>& z, const std::vector<double>& s
   // not saturated (or has overshot) within the range.
   double l0 = deepMean(pts) / functor.rg;
   if (!(l0 > 0)) l0 = out.depthMax;
-  Attempt best;
-  std::string lastStatus;
-  for (double factor : {1.0, 1.0 / 3, 3.0}) {
-    Eigen::VectorXd x(1);
-    x[0] = std::log(l0 * factor);
-    Attempt at = minimizeFrom(functor, x, setup.maxEvaluations);
-    lastStatus = at.status;
-    if (at.converged && at.ssr < best.ssr) best = at;
-  }
-  if (!best.converged) {
-    out.reason = "did not converge (" + lastStatus + ")";
-    return out;
-  }
-  bool regular = finish(functor, best, setup, out);
-  checkDecayLength(out);
-  if (out.reason.empty() && !regular) out.reason = kSingular;
-  out.ok = out.reason.empty();
+  fitLength(functor, {l0, l0 / 3, l0 * 3}, setup, out);
+  return out;
+}
+
+ProfileFit fitReversedJanssen(const std::vector<double>& z, const std::vector<double>& sigma,
+                              const ProfileFitSetup& setup) {
+  ProfileFit out;
+  out.model = "janssen-reversed";
+  Points pts;
+  if (!collect(z, sigma, setup, 1, pts, out)) return out;
+  ProfileFunctor functor{pts, setup.rho * setup.g, false, true};
+  // The growth length is somewhere below the depth range: start from a few fractions of it.
+  const double D = out.depthMax;
+  fitLength(functor, {0.1 * D, 0.3 * D, D, 3 * D}, setup, out);
   return out;
 }
 

@@ -82,6 +82,7 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
   fs.depthMax = h.z0 - top - cfg.measure.fit_base_exclude;
   const ProfileFit jf = fitJanssen(sp.z, sp.sigmaZZ, fs);
   const ProfileFit vc = fitVanelClement(sp.z, sp.sigmaZZ, fs);
+  const ProfileFit rj = fitReversedJanssen(sp.z, sp.sigmaZZ, fs);
   ZetaOptions zo;
   zo.bins = cfg.measure.zeta_bins;
   const ZetaHistograms zh = zetaHistograms(v, top, h.z0, zo);
@@ -116,6 +117,7 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
   j["base_load"] = quantity(am.baseLoad, "mg");
   j["janssen"] = fitJson(jf);
   j["vanel_clement"] = fitJson(vc);
+  j["janssen_reversed"] = fitJson(rj);
   const ZetaRegions& zr = zh.regions;
   j["zeta"] = {{"bin_edges", quantities(zh.binEdges, "1")},
                {"bulk", zh.bulk},

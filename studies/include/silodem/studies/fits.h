@@ -27,7 +27,7 @@ struct ProfileFitSetup {
 struct ProfileFit {
   bool ok = false;
   std::string reason;            // why ok is false; empty when ok
-  std::string model;             // "janssen" or "vanel-clement"
+  std::string model;             // "janssen", "janssen-reversed" or "vanel-clement"
   double l = std::numeric_limits<double>::quiet_NaN();         // decay length, d
   double lErr = std::numeric_limits<double>::quiet_NaN();
   double kappa = std::numeric_limits<double>::quiet_NaN();     // R / (2 mu_w l), 1
@@ -46,11 +46,19 @@ struct ProfileFit {
 // The two model curves, as functions of depth D = z0 - z (D < 0 gives 0: above the pile).
 double janssenStress(double depth, double rho, double g, double l);
 double vanelClementStress(double depth, double rho, double g, double a, double l);
+// The Janssen balance with the wall friction pointing down (a wall moved down drags the grains
+// instead of carrying them): d sigma/dD = rho g + sigma / l, so the stress grows without bound.
+double reversedJanssenStress(double depth, double rho, double g, double l);
 
 // sigma_zz(z) = rho g l [1 - exp(-(z0 - z)/l)], l free.
 // Uncertainties: covariance (J^T J)^-1 s^2 with s^2 = SSR / (n - p).
 ProfileFit fitJanssen(const std::vector<double>& z, const std::vector<double>& sigma,
                       const ProfileFitSetup& setup);
+
+// sigma_zz(z) = rho g l [exp((z0 - z)/l) - 1], l free: the growth length of the stress under a
+// wall moving down, with kappa = R / (2 mu_w l) as for Janssen. Same errors and checks.
+ProfileFit fitReversedJanssen(const std::vector<double>& z, const std::vector<double>& sigma,
+                              const ProfileFitSetup& setup);
 
 // Hydrostatic rho g D for D < a, then rho g (a + l [1 - exp(-(D - a)/l)]); a and l free.
 // Several starting values of a are tried and the lowest residual kept. A best fit with a < 0
