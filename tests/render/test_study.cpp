@@ -142,3 +142,32 @@ TEST(Study, OddResultRendersWhatItCanAndLogs) {
   for (const fs::path& f : files)
     if (f.extension() == ".png") EXPECT_FALSE(inspectPng(f).uniform) << f;
 }
+
+TEST(StressFits, ReversedJanssenGrowsFromHydrostatic) {
+  EXPECT_DOUBLE_EQ(reversedJanssenStress(-1.0, 0.6, 6.0), 0.0);
+  EXPECT_NEAR(reversedJanssenStress(12.0, 0.6, 6.0), 0.6 * 6.0 * std::expm1(2.0), 1e-12);
+  EXPECT_NEAR(reversedJanssenStress(1e-6, 0.6, 6.0), 0.6e-6, 1e-12);  // hydrostatic at the top
+  EXPECT_TRUE(std::isnan(reversedJanssenStress(1.0, 0.6, -2.0)));
+}
+
+TEST(Study, ReversedJanssenIsShownOnlyWhereItBeatsJanssen) {
+  TempDir dir("reversed");
+  fixture::writeStudy(dir.path());
+  const fs::path resultFile = dir.path() / "result.json";
+  nlohmann::json r = nlohmann::json::parse(slurp(resultFile));
+  // Run 0: at the stop the reversed form fits better (a wall moved down); at the start worse.
+  auto reversed = [](double l, double rms) {
+    return nlohmann::json{{"ok", true}, {"model", "janssen-reversed"}, {"l", {{"value", l}, {"unit", "d"}}},
+                          {"kappa", {{"value", 5.0 / l}, {"unit", "1"}}}, {"rms_residual", {{"value", rms}, {"unit", "mg/d^2"}}},
+                          {"z0", {{"value", 20.6}, {"unit", "d"}}}, {"rho", {{"value", 0.6}, {"unit", "m/d^3"}}}};
+  };
+  r["runs"][0]["snapshots"][0]["janssen_reversed"] = reversed(31.0, 5.0);
+  r["runs"][0]["snapshots"][1]["janssen_reversed"] = reversed(7.25, 0.05);
+  std::ofstream(resultFile) << r.dump();
+  RenderStudyOptions opt;
+  opt.particles = false;
+  renderStudy(dir.path(), opt);
+  const std::string html = slurp(dir.path() / "report.html");
+  EXPECT_NE(html.find("stop: reversed Janssen: l = 7.25 d"), std::string::npos);
+  EXPECT_EQ(html.find("l = 31 d"), std::string::npos) << "a worse reversed fit was shown";
+}
