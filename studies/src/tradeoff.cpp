@@ -543,8 +543,6 @@ void fillErrors(json& runs) {
     json err = json::object(), unc = json::object();
     if (ref && r["status"] == "ok" && (*ref)["status"] == "ok") {
       const bool bySize = sweep == "size";
-      const bool self = (*ref)["tag"] == r["tag"] || (*ref)["tag"] == r.value("same_run_as", json("")) ||
-                        r["tag"] == ref->value("same_run_as", json(""));
       for (const QuantityDef& q : kQuantities) {
         const double v = normalised(r, q, bySize, valueOf(r, q.key)), v0 = normalised(*ref, q, bySize, valueOf(*ref, q.key));
         double e = q.raw ? std::fabs(v) : std::fabs(v - v0) / std::fabs(v0);
@@ -556,10 +554,11 @@ void fillErrors(json& runs) {
         }
         err[q.key] = numberOrNull(e);
         const double s = normalised(r, q, bySize, semOf(r, q.key)), s0 = normalised(*ref, q, bySize, semOf(*ref, q.key));
-        double u = q.raw ? s : (self ? 0.0 : std::sqrt(s * s + s0 * s0) / std::fabs(v0));
+        double u = q.raw ? s : std::sqrt(s * s + s0 * s0) / std::fabs(v0);
         // Replicas with the same nudges are pairs: the spread of their differences is what the
-        // comparison is uncertain by (zero where a setting changes nothing, such as the skin).
-        const double paired = q.raw || self ? kNaN : pairedSem(r, *ref, q, bySize);
+        // comparison is uncertain by (zero where a setting changes nothing, such as the skin,
+        // and for the reference against itself).
+        const double paired = q.raw ? kNaN : pairedSem(r, *ref, q, bySize);
         if (std::isfinite(paired)) u = paired / std::fabs(v0);
         if (q.model) u = 0;
         unc[q.key] = numberOrNull(u);
@@ -573,20 +572,21 @@ void fillErrors(json& runs) {
 
 // Single runs (replicas = 1) have no standard error: their uncertainty is the noise of one run,
 // the root mean square of the nudged replicas' errors (plus another seed's for the size sweep,
-// whose runs come from different pours). The reference itself stays exact.
+// whose runs come from different pours). An error of exactly 0 (the reference itself, a skin)
+// is an identical result and stays exact.
 void noiseUncertainty(json& runs, const json& floor) {
   for (json& r : runs) {
     if (r["sweep"] == "replica" || !r.contains("errors") || r["errors"].empty()) continue;
-    const bool self = r.value("reference", false) || r["errors_relative_to"] == r.value("same_run_as", json(""));
     for (const QuantityDef& q : kQuantities) {
       if (q.model || r["errors"][q.key].is_null()) continue;
+      const bool identical = r["errors"][q.key].get<double>() == 0;
       double u = floor["nudged_rms"].value(q.key, kNaN);
       if (r["sweep"] == "size" && floor.contains("seed+1") && floor["seed+1"].contains(q.key) &&
           !floor["seed+1"][q.key].is_null()) {
         const double sd = floor["seed+1"][q.key].get<double>();
         u = std::sqrt(u * u + sd * sd);
       }
-      r["error_uncertainty"][q.key] = self ? json(0.0) : numberOrNull(u);
+      r["error_uncertainty"][q.key] = identical ? json(0.0) : numberOrNull(u);
     }
   }
 }
