@@ -272,10 +272,7 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
 
 nlohmann::json runStudy(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt) {
   // A grid of small runs, resumed run by run from its result.json (tradeoff.h).
-  if (cfg.study == "tradeoff") {
-    checkPackingFile(packingFile(cfgJson, opt.packingCache.empty() ? opt.outDir : opt.packingCache), cfgJson);
-    return runTradeoff(cfg, cfgJson, opt);
-  }
+  if (cfg.study == "tradeoff") return runTradeoff(cfg, cfgJson, opt);
   return execute(cfg, cfgJson, opt, nullptr);
 }
 
