@@ -552,3 +552,28 @@ TEST(CliTradeoff, SigtermBetweenRunsThenResumeCompletes) {
   EXPECT_EQ(again.code, 2) << again.err;
   fs::remove_all(dir);
 }
+
+TEST(CliTradeoff, SigtermDuringThePourLeavesAResumableResult) {
+  const fs::path dir = tempDir("tradeoff-pour-stop");
+  const fs::path out = dir / "out";
+  std::vector<std::string> args{"run", "tradeoff", "--preset", "tiny", "--no-render", "--quiet", "--out", out.string()};
+  for (const char* s : {"tradeoff.kns=[]", "tradeoff.settle_thresholds=[]", "tradeoff.sizes=[]", "tradeoff.speeds=[]",
+                        "tradeoff.skins=[]", "tradeoff.dts=[]", "tradeoff.replicas=1", "tradeoff.noise_replicas=0",
+                        "threads=1"}) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  Process p(args, {}, dir / "log1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the pour of the base packing
+  p.signal(SIGTERM);
+  const Outcome stopped = p.wait();
+  ASSERT_EQ(stopped.code, 128 + SIGTERM) << stopped.err;
+  const json partial = json::parse(readFile((out / "result.json").string()));
+  EXPECT_FALSE(partial.at("complete"));
+  EXPECT_TRUE(partial.at("runs").empty());
+  EXPECT_FALSE(fs::exists(out / "runs" / "stop.state")) << "the pour's stop state was left behind";
+  const Outcome resumed = cli({"resume", out.string(), "--no-render", "--quiet"}, dir / "log2");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_TRUE(json::parse(readFile((out / "result.json").string())).at("complete"));
+  fs::remove_all(dir);
+}

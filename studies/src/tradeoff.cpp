@@ -219,6 +219,7 @@ class Runner {
   StudyConfig baseConfig() const;
   RunControl sub(const std::string& what) const;
   void checkStop();
+  [[noreturn]] void stopped();
   EngineState packingFor(const StudyConfig& c, const std::string& what, json* info, double* seconds);
   json runReplica(const Setting& s, int nudge, const std::string& tag);
   json runSetting(const Setting& s);
@@ -273,10 +274,17 @@ RunControl Runner::sub(const std::string& what) const {
 }
 
 void Runner::checkStop() {
-  if (opt_.control.stopRequested && opt_.control.stopRequested()) {
-    write(false);
-    throw StopRequested("the tradeoff runs done so far are in " + opt_.outDir + "/result.json");
-  }
+  if (opt_.control.stopRequested && opt_.control.stopRequested()) stopped();
+}
+
+// A stop inside a pour or a run comes through the phase's checkpointer, which wrote a state
+// nobody resumes from (the tradeoff continues run by run): it goes, and result.json is written
+// so that `silodem resume` finds what was done.
+void Runner::stopped() {
+  std::error_code ec;
+  std::filesystem::remove(opt_.outDir + "/runs/stop.state", ec);
+  write(false);
+  throw StopRequested("the tradeoff runs done so far are in " + opt_.outDir + "/result.json");
 }
 
 // A packing from the shared cache (poured and saved there when missing): a resumed or repeated
@@ -286,7 +294,12 @@ EngineState Runner::packingFor(const StudyConfig& c, const std::string& what, js
   // A stop inside the pour is honoured at its next poll; no pour checkpoint is kept (the
   // resumed study pours again).
   Checkpointer stopper(opt_.outDir + "/runs/stop.state", 1e300, opt_.control.stopRequested);
-  const std::string path = ensurePacking(c, toJson(c), cache_, sub(what), &pour, &stopper);
+  std::string path;
+  try {
+    path = ensurePacking(c, toJson(c), cache_, sub(what), &pour, &stopper);
+  } catch (const StopRequested&) {
+    stopped();
+  }
   json header;
   EngineState st = loadStateFile(path, header);
   *seconds = pour.contains("wall_seconds") ? pour["wall_seconds"].value("value", 0.0) : 0.0;
@@ -385,10 +398,7 @@ json Runner::runReplica(const Setting& s, int nudge, const std::string& tag) {
     r["initial_saturation_stress"] = numberOrNull(val("initial_saturation_stress"));
     r["final_apparent_mass"] = numberOrNull(val("final_apparent_mass"));
   } catch (const StopRequested&) {
-    std::error_code ec;
-    std::filesystem::remove(opt_.outDir + "/runs/stop.state", ec);
-    write(false);
-    throw StopRequested("the tradeoff runs done so far are in " + opt_.outDir + "/result.json");
+    stopped();
   } catch (const NumericalFailure& f) {
     rep["status"] = std::string("numerical failure: ") + f.what();
   } catch (const StudyError& f) {
