@@ -1,19 +1,13 @@
 #include "bench.h"
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <random>
 
 #include <nlohmann/json.hpp>
 
 #include "bench_packing.h"
 #include "silodem/engine/simulation.h"
-#include "silodem/studies/scenes.h"
-#include "silodem/studies/state_file.h"
-
-#include <filesystem>
 
 namespace silodem::app {
 

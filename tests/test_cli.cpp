@@ -503,6 +503,24 @@ TEST(CliNumerical, OverlapStopsWithExit3AndKeepsTheLastGoodCheckpoint) {
 
 // ---- The tradeoff study ------------------------------------------------------------------------
 
+namespace {
+
+// A tiny tradeoff of one replica a setting with the k_n, settle, size and speed sweeps emptied;
+// `extra` sets the rest.
+std::vector<std::string> tradeoffArgs(const fs::path& out, const std::vector<std::string>& extra) {
+  std::vector<std::string> a{"run", "tradeoff", "--preset", "tiny", "--no-render", "--quiet", "--out", out.string()};
+  std::vector<std::string> sets{"tradeoff.kns=[]", "tradeoff.settle_thresholds=[]", "tradeoff.sizes=[]",
+                                "tradeoff.speeds=[]", "tradeoff.replicas=1", "threads=1"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  for (const std::string& s : sets) {
+    a.push_back("--set");
+    a.push_back(s);
+  }
+  return a;
+}
+
+}  // namespace
+
 TEST(CliTradeoff, BadGridValueExitsWith2NamingTheField) {
   const fs::path dir = tempDir("tradeoff-bad");
   const Outcome o = cli({"run", "tradeoff", "--preset", "tiny", "--no-render", "--out", (dir / "out").string(),
@@ -518,13 +536,7 @@ TEST(CliTradeoff, BadGridValueExitsWith2NamingTheField) {
 TEST(CliTradeoff, SigtermBetweenRunsThenResumeCompletes) {
   const fs::path dir = tempDir("tradeoff-resume");
   const fs::path out = dir / "out";
-  std::vector<std::string> args{"run", "tradeoff", "--preset", "tiny", "--no-render", "--quiet", "--out", out.string()};
-  for (const char* s : {"tradeoff.kns=[]", "tradeoff.settle_thresholds=[]", "tradeoff.sizes=[]", "tradeoff.speeds=[]",
-                        "tradeoff.skins=[0.3,0.6]", "tradeoff.replicas=1", "tradeoff.noise_replicas=1", "threads=1"}) {
-    args.push_back("--set");
-    args.push_back(s);
-  }
-  Process p(args, {}, dir / "log1");
+  Process p(tradeoffArgs(out, {"tradeoff.skins=[0.3,0.6]", "tradeoff.noise_replicas=1"}), {}, dir / "log1");
   // Stop once the first setting is in the result (the pour is behind it).
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
   while (p.running() && std::chrono::steady_clock::now() < end) {
@@ -556,14 +568,7 @@ TEST(CliTradeoff, SigtermBetweenRunsThenResumeCompletes) {
 TEST(CliTradeoff, SigtermDuringThePourLeavesAResumableResult) {
   const fs::path dir = tempDir("tradeoff-pour-stop");
   const fs::path out = dir / "out";
-  std::vector<std::string> args{"run", "tradeoff", "--preset", "tiny", "--no-render", "--quiet", "--out", out.string()};
-  for (const char* s : {"tradeoff.kns=[]", "tradeoff.settle_thresholds=[]", "tradeoff.sizes=[]", "tradeoff.speeds=[]",
-                        "tradeoff.skins=[]", "tradeoff.dts=[]", "tradeoff.replicas=1", "tradeoff.noise_replicas=0",
-                        "threads=1"}) {
-    args.push_back("--set");
-    args.push_back(s);
-  }
-  Process p(args, {}, dir / "log1");
+  Process p(tradeoffArgs(out, {"tradeoff.skins=[]", "tradeoff.dts=[]", "tradeoff.noise_replicas=0"}), {}, dir / "log1");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the pour of the base packing
   p.signal(SIGTERM);
   const Outcome stopped = p.wait();
