@@ -49,6 +49,7 @@ int runBench(const BenchOptions& o) {
   struct Case { const char* name; int n; double radius; };
   std::vector<Case> cases{{"small", o.smallN, 5.0}};
   if (o.largeN > 0) cases.push_back({"large", o.largeN, 10.0});
+  if (o.hugeN > 0) cases.push_back({"huge", o.hugeN, 20.0});
   for (const Case& cs : cases) {
     std::fprintf(stderr, "bench: settling the %s packing (%d grains, R = %g d)...\n", cs.name, cs.n, cs.radius);
     const Packing pk = buildPacking(cs.n, cs.radius, o.variant, o.cacheDir);
@@ -59,16 +60,31 @@ int runBench(const BenchOptions& o) {
     jc["radius"] = cs.radius;
     for (int t : o.threads) {
       const Timing tm = timeSteps(pk, t, o.steps);
-      if (!o.json)
+      const double perGrain = static_cast<double>(tm.engineBytes) / static_cast<double>(pk.state.particles.size());
+      // Stage times per step; thread 0's view, so with several threads each includes the wait
+      // for the others at the stage's end.
+      const StageTimings& st = tm.stages;
+      const double us = 1e6 / static_cast<double>(std::max<int64_t>(1, st.steps));
+      const nlohmann::json stages = {{"drift", st.drift * us},          {"list_build", st.rebuild * us},
+                                     {"pair_forces", st.pairForces * us}, {"walls", st.walls * us},
+                                     {"gather_and_kick", st.kick * us},   {"checks", st.checks * us}};
+      if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
-                    "(%.2f s, %lld rebuilds, %.1f neighbours and %.2f contacts per particle)\n",
+                    "(%.2f s, %lld rebuilds, %.1f neighbours and %.2f contacts per particle, %.0f B a grain)\n",
                     cs.name, pk.state.particles.size(), cs.radius, t, o.steps, SceneConfig{}.skin, tm.rate,
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
-                    tm.contactsPerParticle);
+                    tm.contactsPerParticle, perGrain);
+        std::printf("      us a step: drift %.1f, list build %.1f, pair forces %.1f, walls %.1f, gather+kick %.1f, "
+                    "checks %.1f\n", st.drift * us, st.rebuild * us, st.pairForces * us, st.walls * us,
+                    st.kick * us, st.checks * us);
+      }
       jc["threads"][std::to_string(t)] = {{"particle_steps_per_second", tm.rate}, {"seconds", tm.seconds},
                                           {"rebuilds", tm.rebuilds},
                                           {"neighbors_per_particle", tm.neighborsPerParticle},
-                                          {"contacts_per_particle", tm.contactsPerParticle}};
+                                          {"contacts_per_particle", tm.contactsPerParticle},
+                                          {"ns_per_particle_step", 1e9 / tm.rate},
+                                          {"stage_microseconds_per_step", stages}};
+      jc["engine_bytes_per_particle"] = perGrain;
       if (std::string(cs.name) == "small" && t == 1) headline = tm.rate;
     }
     if (jc["threads"].contains("1") && jc["threads"].contains("2"))

@@ -8,6 +8,7 @@ namespace silodem::app {
 struct BenchOptions {
   int smallN = 3000;        // mobile grains in the R = 5 d packing
   int largeN = 20000;       // mobile grains in the R = 10 d packing; 0 skips it
+  int hugeN = 0;            // mobile grains in the R = 20 d packing (the size sweep's 100,000); 0 skips it
   int steps = 2000;         // timed steps per measurement
   std::vector<int> threads{1, 2};
   bool json = false;

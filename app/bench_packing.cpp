@@ -56,14 +56,17 @@ Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::E
   sim.loadState(pk.state);
   sim.step(200);  // warm caches and the thread pool
   const int64_t r0 = sim.rebuildCount();
+  sim.setStageTiming(true);
   const auto t0 = std::chrono::steady_clock::now();
   sim.step(steps);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const StageTimings stages = sim.stageTimings();
   const double n = static_cast<double>(sim.particles().size());
   int64_t contacts = 0;
   for (const ContactRecord& r : sim.contacts()) contacts += r.kind == ContactKind::Pair;
   return {threads, s, n * steps / s, sim.rebuildCount() - r0,
-          static_cast<double>(sim.neighborEntries()) / n, static_cast<double>(contacts) / n};
+          static_cast<double>(sim.neighborEntries()) / n, static_cast<double>(contacts) / n, stages,
+          sim.memoryBytes()};
 }
 
 }  // namespace silodem::app

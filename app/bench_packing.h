@@ -20,6 +20,8 @@ struct Timing {
   int64_t rebuilds;
   double neighborsPerParticle;
   double contactsPerParticle;
+  StageTimings stages;   // wall time per stage over the timed steps (thread 0's view)
+  size_t engineBytes;    // what the engine holds for the scene
 };
 
 // The scene of a bench variant: "paper" (the paper's friction) or "frictionless".

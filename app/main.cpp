@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
   CLI::App* b = app.add_subcommand("bench", "particle-steps per second on settled packings");
   b->add_option("--n", bench.smallN, "mobile grains in the R = 5 d packing");
   b->add_option("--large-n", bench.largeN, "mobile grains in the R = 10 d packing (0: skip)");
+  b->add_option("--huge-n", bench.hugeN, "mobile grains in the R = 20 d packing (0: skip; 100000 for the size sweep)");
   b->add_option("--steps", bench.steps, "timed steps per measurement");
   b->add_option("--threads", bench.threads, "thread counts to time");
   b->add_option("--variant", bench.variant, "scene: paper or frictionless")

@@ -1,6 +1,8 @@
 add_library(silodem_engine
   src/simulation.cpp
   src/neighbor_list.cpp
+  src/spatial_order.cpp
+  src/force_blocks.cpp
 )
 target_include_directories(silodem_engine PUBLIC include PRIVATE src)
 target_link_libraries(silodem_engine PUBLIC OpenMP::OpenMP_CXX)

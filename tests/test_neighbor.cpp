@@ -5,6 +5,7 @@
 #include <set>
 #include <utility>
 
+#include "force_blocks.h"
 #include "neighbor_list.h"
 #include "silodem/engine/simulation.h"
 #include "free_space.h"
@@ -50,12 +51,26 @@ TEST_P(NeighborComplete, EqualsBruteForce) {
       }
     EXPECT_EQ(found, expected);
     EXPECT_GT(expected.size(), static_cast<size_t>(n));  // genuinely dense
-    // reverse index lists every entry exactly once under its partner
-    std::multiset<int> rev(list.revEntries.begin(), list.revEntries.end());
-    EXPECT_EQ(rev.size(), list.entries());
-    for (int k = 0; k < n; ++k)
-      for (int q = list.revOffsets[k]; q < list.revOffsets[k + 1]; ++q)
-        EXPECT_EQ(list.partner[list.revEntries[q]], k);
+    // The force blocks: every entry whose partner lies in a later block has one cross slot,
+    // listed exactly once under its partner; every other entry stays inside its block.
+    ForceBlocks fb;
+    fb.build(list, n, true);
+    std::multiset<int> slots(fb.revSlots.begin(), fb.revSlots.end());
+    EXPECT_EQ(slots.size(), static_cast<size_t>(fb.crossSlot[n]));
+    EXPECT_EQ(std::set<int>(slots.begin(), slots.end()).size(), slots.size());
+    int block = 0;
+    for (int i = 0; i < n; ++i) {
+      while (i >= fb.blockStart[block + 1]) ++block;
+      for (int e = list.offsets[i]; e < list.offsets[i + 1]; ++e) {
+        const int j = list.partner[e];
+        EXPECT_EQ(e >= fb.crossBegin[i], j >= fb.blockStart[block + 1]);
+        if (e < fb.crossBegin[i]) continue;
+        const int slot = fb.crossSlot[i] + (e - fb.crossBegin[i]);
+        bool listed = false;
+        for (int q = fb.revOffsets[j]; q < fb.revOffsets[j + 1]; ++q) listed |= fb.revSlots[q] == slot;
+        EXPECT_TRUE(listed);
+      }
+    }
   }
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, NeighborComplete, ::testing::Values(1, 2, 3, 4));

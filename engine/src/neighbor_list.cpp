@@ -3,73 +3,22 @@
 #include <algorithm>
 #include <cmath>
 
-#include <omp.h>
+#include "cell_grid.h"
 
 namespace silodem {
 
-namespace {
-
-struct CellGrid {
-  double x0, y0, z0, inv;
-  int nx, ny, nz;
-  int index(Vec3 r) const {
-    int ix = std::clamp(static_cast<int>((r.x - x0) * inv), 0, nx - 1);
-    int iy = std::clamp(static_cast<int>((r.y - y0) * inv), 0, ny - 1);
-    int iz = std::clamp(static_cast<int>((r.z - z0) * inv), 0, nz - 1);
-    return (iz * ny + iy) * nx + ix;
-  }
-};
-
-// Cells at least as wide as the largest cutoff; widened if the particles spread so far apart
-// (a run going wrong) that the grid would dwarf the particle count.
-CellGrid makeGrid(const std::vector<Vec3>& r, double cell, size_t n) {
-  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Vec3& q : r) {
-    lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
-    hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
-  }
-  const double maxCells = 8.0 * static_cast<double>(n) + 1000.0;
-  for (;;) {
-    double ex = (hi.x - lo.x) / cell + 1, ey = (hi.y - lo.y) / cell + 1, ez = (hi.z - lo.z) / cell + 1;
-    if (ex * ey * ez <= maxCells) {
-      return {lo.x, lo.y, lo.z, 1.0 / cell, static_cast<int>(ex), static_cast<int>(ey),
-              static_cast<int>(ez)};
-    }
-    cell *= 1.5;
-  }
-}
-
-}  // namespace
-
-double NeighborList::maxDisplacement2(const ParticleArrays& p) const {
-  double m = 0;
-  const size_t n = p.size();
-  for (size_t i = 0; i < n; ++i) {
-    if (p.immobile[i]) continue;
-    m = std::max(m, norm2(p.pos[i] - buildPos[i]));
-  }
-  return m;
-}
-
 void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p, double skin,
-                         int threads) {
+                         int threads, const SpringSeeds* seeds) {
   const int n = static_cast<int>(p.size());
-  // Keep the previous list to carry springs across the rebuild.
-  oldOffsets_.swap(offsets);
-  oldPartner_.swap(partner);
-  if (keepShear) oldShear_.swap(shear);
-  const int nOld = oldOffsets_.empty() ? 0 : static_cast<int>(oldOffsets_.size()) - 1;
-
   offsets.assign(n + 1, 0);
   if (n == 0) {
-    partner.clear(); shear.clear(); revOffsets.assign(1, 0); revEntries.clear();
-    buildPos.clear(); ++builds;
+    partner.clear(); shear.clear(); buildPos.clear(); ++builds;
     return;
   }
   double rmax = 0;
   for (int i = 0; i < n; ++i) rmax = std::max(rmax, p.radius[i]);
-  const CellGrid g = makeGrid(from, 2 * rmax + skin, n);
-  const int ncell = g.nx * g.ny * g.nz;
+  const CellGrid g = makeGrid(from, 2 * rmax + skin);
+  const int ncell = g.cells();
 
   // Counting sort of particles into cells: cellIndex_ lists particles cell by cell, in index
   // order within a cell, so the build is deterministic.
@@ -78,11 +27,8 @@ void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p,
   for (int i = 0; i < n; ++i) { cellOf_[i] = g.index(from[i]); ++cellStart_[cellOf_[i] + 1]; }
   for (int c = 0; c < ncell; ++c) cellStart_[c + 1] += cellStart_[c];
   cellIndex_.resize(n);
-  {
-    std::vector<int32_t>& fill = count_;
-    fill.assign(cellStart_.begin(), cellStart_.end() - 1);
-    for (int i = 0; i < n; ++i) cellIndex_[fill[cellOf_[i]]++] = i;
-  }
+  fill_.assign(cellStart_.begin(), cellStart_.end() - 1);
+  for (int i = 0; i < n; ++i) cellIndex_[fill_[cellOf_[i]]++] = i;
 
   // Two passes over the same candidate loop: count, then fill at the prefix-summed offsets.
   auto visit = [&](int i, auto&& emit) {
@@ -121,35 +67,78 @@ void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p,
   const int total = offsets[n];
   partner.resize(total);
   if (keepShear) shear.assign(total, Vec3{});
+  const bool carry = keepShear && seeds && static_cast<int>(seeds->offsets.size()) == n + 1;
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (int i = 0; i < n; ++i) {
     int e = offsets[i];
     visit(i, [&](int j) { partner[e++] = j; });
-    // Sorting each particle's partners makes the entry order independent of cell geometry,
-    // so lists built from slightly different positions enumerate a pair at the same rank.
+    // Sorted partners make the entry order independent of cell geometry, so lists built from
+    // slightly different positions enumerate a pair at the same rank.
     std::sort(partner.begin() + offsets[i], partner.begin() + offsets[i + 1]);
-    if (keepShear && i < nOld) {
-      // Carry springs: both partner runs are sorted, so a merge finds persisting pairs.
-      int o = oldOffsets_[i];
-      const int oEnd = oldOffsets_[i + 1];
+    if (carry) {
+      // Both runs are sorted: a merge finds the persisting pairs.
+      int o = seeds->offsets[i];
+      const int oEnd = seeds->offsets[i + 1];
       for (int k = offsets[i]; k < offsets[i + 1] && o < oEnd; ++k) {
-        while (o < oEnd && oldPartner_[o] < partner[k]) ++o;
-        if (o < oEnd && oldPartner_[o] == partner[k]) shear[k] = oldShear_[o];
+        while (o < oEnd && seeds->partner[o] < partner[k]) ++o;
+        if (o < oEnd && seeds->partner[o] == partner[k]) shear[k] = seeds->shear[o];
       }
     }
   }
-
-  // Reverse index: for each particle, the entries in which it is the partner, in entry order.
-  revOffsets.assign(n + 1, 0);
-  for (int e = 0; e < total; ++e) ++revOffsets[partner[e] + 1];
-  for (int i = 0; i < n; ++i) revOffsets[i + 1] += revOffsets[i];
-  revEntries.resize(total);
-  count_.assign(revOffsets.begin(), revOffsets.end() - 1);
-  for (int e = 0; e < total; ++e) revEntries[count_[partner[e]]++] = e;
-
   if (&from != &buildPos) buildPos = from;
   ++builds;
+}
+
+void NeighborList::seedsRenumbered(const std::vector<int32_t>* newIndex, int nNew, SpringSeeds& out) const {
+  const int n = offsets.empty() ? 0 : static_cast<int>(offsets.size()) - 1;
+  out.offsets.assign(nNew + 1, 0);
+  out.partner.clear();
+  out.shear.clear();
+  if (!keepShear || shear.size() != partner.size()) { out.offsets.clear(); return; }
+  auto map = [&](int i) { return newIndex ? (*newIndex)[i] : i; };
+  // Only springs that hold something: a zero spring and a fresh entry are the same.
+  auto live = [](const Vec3& s) { return s.x != 0 || s.y != 0 || s.z != 0; };
+  for (int i = 0; i < n; ++i)
+    for (int e = offsets[i]; e < offsets[i + 1]; ++e)
+      if (live(shear[e])) ++out.offsets[std::min(map(i), map(partner[e])) + 1];
+  for (int i = 0; i < nNew; ++i) out.offsets[i + 1] += out.offsets[i];
+  out.partner.resize(out.offsets[nNew]);
+  out.shear.resize(out.offsets[nNew]);
+  std::vector<int32_t> fill(out.offsets.begin(), out.offsets.end() - 1);
+  for (int i = 0; i < n; ++i)
+    for (int e = offsets[i]; e < offsets[i + 1]; ++e)
+      if (live(shear[e])) {
+        const int a = map(i), b = map(partner[e]);
+        const int lo = std::min(a, b), q = fill[lo]++;
+        out.partner[q] = std::max(a, b);
+        // The spring is the displacement of the entry's owner against its partner: a pair
+        // whose owner changes under the new numbering sees it from the other side.
+        out.shear[q] = a < b ? shear[e] : -shear[e];
+      }
+  // Each particle's seeds sorted by partner, for the merge in build().
+  std::vector<std::pair<int32_t, Vec3>> run;
+  for (int i = 0; i < nNew; ++i) {
+    const int b = out.offsets[i], e = out.offsets[i + 1];
+    if (e - b < 2) continue;
+    run.clear();
+    for (int q = b; q < e; ++q) run.push_back({out.partner[q], out.shear[q]});
+    std::sort(run.begin(), run.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (int q = b; q < e; ++q) { out.partner[q] = run[q - b].first; out.shear[q] = run[q - b].second; }
+  }
+}
+
+int NeighborList::find(int i, int j) const {
+  if (i < 0 || i + 1 >= static_cast<int>(offsets.size())) return -1;
+  const auto b = partner.begin() + offsets[i], e = partner.begin() + offsets[i + 1];
+  const auto it = std::lower_bound(b, e, j);
+  return it != e && *it == j ? static_cast<int>(it - partner.begin()) : -1;
+}
+
+size_t NeighborList::bytes() const {
+  return offsets.capacity() * 4 + partner.capacity() * 4 + shear.capacity() * sizeof(Vec3) +
+         buildPos.capacity() * sizeof(Vec3) + (cellStart_.capacity() + cellIndex_.capacity() +
+                                                cellOf_.capacity() + fill_.capacity()) * 4;
 }
 
 }  // namespace silodem

@@ -1,9 +1,8 @@
 #pragma once
 // Verlet neighbour list over a cell list, as flat arrays (offsets + partners) with each pair's
 // tangential spring stored beside its entry. Half list: a pair appears once, under the lower
-// index; pairs of two immobile particles are never listed. A reverse index (for each particle,
-// the entries where it is the partner) lets forces be gathered without atomics and in an
-// order that does not depend on the thread count.
+// index, and each particle's partners are sorted; pairs of two immobile particles are never
+// listed.
 #include <cstdint>
 #include <vector>
 
@@ -11,11 +10,18 @@
 
 namespace silodem {
 
+// Springs to carry into a new list, in the numbering of the new list: for each particle i, the
+// partners j > i it had a spring with (sorted) and the springs.
+struct SpringSeeds {
+  std::vector<int32_t> offsets;  // n + 1, or empty: no springs
+  std::vector<int32_t> partner;
+  std::vector<Vec3> shear;
+};
+
 struct NeighborList {
   std::vector<int32_t> offsets;  // n + 1
   std::vector<int32_t> partner;  // j of each entry
   std::vector<Vec3> shear;       // elastic tangential displacement per entry (friction only)
-  std::vector<int32_t> revOffsets, revEntries;
   std::vector<Vec3> buildPos;    // positions the list was built from
   bool keepShear = true;
   bool listImmobilePairs = false;  // benchmark aid: pairs of two immobile grains never interact
@@ -23,18 +29,23 @@ struct NeighborList {
 
   size_t entries() const { return partner.size(); }
 
-  // Rebuilds from `from` (usually the current positions) with cutoff a_i + a_j + skin.
-  // Springs of pairs present before and after are carried over.
-  void build(const std::vector<Vec3>& from, const ParticleArrays& p, double skin, int threads);
+  // Rebuilds from `from` (usually the current positions) with cutoff a_i + a_j + skin. The
+  // springs in `seeds` are put on their pairs' entries (those of pairs no longer listed drop).
+  void build(const std::vector<Vec3>& from, const ParticleArrays& p, double skin, int threads,
+             const SpringSeeds* seeds = nullptr);
 
-  // Largest squared displacement of any mobile particle since the last build.
-  double maxDisplacement2(const ParticleArrays& p) const;
+  // The list's springs, renumbered by newIndex (old index -> new index; null: unchanged), as
+  // seeds for a list of n particles.
+  void seedsRenumbered(const std::vector<int32_t>* newIndex, int n, SpringSeeds& out) const;
+
+  // Entry of pair (i, j), i < j, or -1.
+  int find(int i, int j) const;
+
+  size_t bytes() const;
 
  private:
   // scratch, kept between builds so a rebuild allocates nothing once sizes settle
-  std::vector<int32_t> cellStart_, cellIndex_, cellOf_, count_;
-  std::vector<int32_t> oldOffsets_, oldPartner_;
-  std::vector<Vec3> oldShear_;
+  std::vector<int32_t> cellStart_, cellIndex_, cellOf_, fill_;
 };
 
 }  // namespace silodem

@@ -1,6 +1,7 @@
 #include "silodem/engine/simulation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -10,7 +11,10 @@
 #include <omp.h>
 
 #include "contact_law.h"
+#include "force_blocks.h"
 #include "neighbor_list.h"
+#include "spatial_order.h"
+#include "stage_clock.h"
 
 namespace silodem {
 
@@ -23,13 +27,23 @@ std::string NumericalError::message() const {
   return s.str();
 }
 
+// Wall flags of a candidate grain: which walls it may touch before the next list build.
+enum : uint8_t { kNearSide = 1, kNearFloor = 2 };
+
 struct Simulation::Impl {
   SceneConfig cfg;
+  // Particle state in the engine's own order (spatial order, mobile grains first); `order`
+  // maps a slot to the index the outside knows the particle by (its insertion index).
   ParticleArrays p;
+  std::vector<int32_t> order, slotOf;
+  int nMobile = 0;             // slots [0, nMobile) hold the mobile grains (once ordered)
   NeighborList list;
-  std::vector<Vec3> reacF, reacT;            // per-entry reaction for the partner
-  std::vector<Vec3> wallShear, floorShear;   // per-particle wall springs
-  std::vector<double> wallFz, floorFz;       // per-particle wall force z, for observables
+  ForceBlocks blocks;
+  std::vector<Vec3> wallShear, floorShear;   // per-slot wall springs
+  std::vector<double> wallFz, floorFz;       // per-slot wall force z, for observables
+  std::vector<int32_t> wallCand;             // slots that may touch a wall before the next build
+  std::vector<uint8_t> wallFlags;            // per slot: kNearSide | kNearFloor
+  int32_t candStart[ForceBlocks::kBlocks + 1] = {};  // first candidate of each block
   std::vector<double> threadMax;             // per-thread scratch of the step
   WallProgram program;
   double programStart = 0;
@@ -40,19 +54,40 @@ struct Simulation::Impl {
   double maxSpeedAllowed = 50;
   LawConstants lc{};
   bool pairFriction = false, wallFriction = false;
+  // All grains one radius and all mobile grains one mass: the kernels use constants.
+  bool uniform = false;
+  double uRadius = 0, uMass = 0, uInvMass = 0, uInvInertia = 0;
+  bool timing = false;
+  StageTimings times;
+  // The outside view (insertion order), refreshed when read after a change.
+  mutable ParticleArrays pub;
+  mutable bool pubStale = true;
+  // scratch for reordering
+  std::vector<int32_t> newIndex_;
+  SpringSeeds seeds_;
 
-  using StepFn = void (*)(Impl&);
-  StepFn stepFn = nullptr;
+  struct RunResult { int64_t completed = 0; bool needRebuild = false; };
+  using RunFn = RunResult (*)(Impl&, int64_t, bool);
+  RunFn runFn = nullptr;
 
   void configure();
+  void classify();
   void ensureSizes();
-  void rebuild(const std::vector<Vec3>& from);
-  template <NormalLaw L, bool PF, bool WF, bool RotAlways> static void stepOnce(Impl& s);
+  void rebuild(bool reorder, bool fromNow);
+  double maxDisplacement2() const;
+  void reorderParticles();
+  void findWallCandidates();
+  int team() const { return std::min(cfg.threads, ForceBlocks::kBlocks); }
+  template <NormalLaw L, bool PF, bool WF, bool RotAlways, bool U>
+  static RunResult runSteps(Impl& s, int64_t maxSteps, bool startAtForces);
   template <NormalLaw L, bool PF, bool WF, bool Update>
-  void wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3& T, ContactRecord* rec, int* nrec);
+  void wallContacts(int i, uint8_t near, double vWall, Vec3& F, Vec3& T, ContactRecord* rec, int* nrec);
   double wallVelocity() const { return program.velocity(time - programStart); }
   bool check(NumericalError* err) const;
   double maxOverlap() const;
+  static constexpr int64_t kReorderEvery = 1000;
+  static bool reorderDue(int64_t step);
+  const ParticleArrays& outside() const;
 };
 
 void Simulation::Impl::configure() {
@@ -62,19 +97,42 @@ void Simulation::Impl::configure() {
   wallFriction = (c.wallFriction() || cfg.extraWork.tangential) && (cfg.cylinderRadius > 0 || cfg.hasFloor);
   list.keepShear = pairFriction;
   list.listImmobilePairs = cfg.extraWork.immobilePairs;
-  // The law and which frictional parts exist are fixed here, once: the step runs a
-  // specialised loop without branches on them. (Rotation is integrated whenever there is
-  // friction; RotAlways only matters for the frictionless kernels.)
+  classify();
+}
+
+// Picks the specialised step: the law, which frictional parts exist and whether grain
+// properties are constants are fixed here, once, so the step runs loops without branches on
+// them. (Rotation is integrated whenever there is friction; RotAlways only matters for the
+// frictionless kernels.)
+void Simulation::Impl::classify() {
+  const size_t n = p.size();
+  uniform = n > 0 && !cfg.extraWork.perGrainProperties && !cfg.extraWork.immobilePairs;
+  bool anyMobile = false;
+  for (size_t i = 0; i < n && uniform; ++i) {
+    if (p.radius[i] != p.radius[0]) uniform = false;
+    if (p.immobile[i]) continue;
+    if (!anyMobile) {
+      anyMobile = true;
+      uMass = p.mass[i]; uInvMass = p.invMass[i]; uInvInertia = p.invInertia[i];
+    } else if (p.mass[i] != uMass || p.invMass[i] != uInvMass || p.invInertia[i] != uInvInertia) {
+      uniform = false;
+    }
+  }
+  if (uniform) uRadius = p.radius[0];
   const bool rot = cfg.extraWork.rotation;
-  auto pick = [rot](auto law, bool pf, bool wf) -> StepFn {
+  auto pick = [&](auto law, auto u) -> RunFn {
     constexpr NormalLaw L = decltype(law)::value;
-    if (pf) return wf ? &stepOnce<L, true, true, false> : &stepOnce<L, true, false, false>;
-    if (wf) return &stepOnce<L, false, true, false>;
-    return rot ? &stepOnce<L, false, false, true> : &stepOnce<L, false, false, false>;
+    constexpr bool U = decltype(u)::value;
+    if (pairFriction) return wallFriction ? &runSteps<L, true, true, false, U> : &runSteps<L, true, false, false, U>;
+    if (wallFriction) return &runSteps<L, false, true, false, U>;
+    return rot ? &runSteps<L, false, false, true, U> : &runSteps<L, false, false, false, U>;
   };
-  stepFn = c.law == NormalLaw::Hertz
-               ? pick(std::integral_constant<NormalLaw, NormalLaw::Hertz>{}, pairFriction, wallFriction)
-               : pick(std::integral_constant<NormalLaw, NormalLaw::Hooke>{}, pairFriction, wallFriction);
+  using Hooke = std::integral_constant<NormalLaw, NormalLaw::Hooke>;
+  using Hertz = std::integral_constant<NormalLaw, NormalLaw::Hertz>;
+  if (cfg.contact.law == NormalLaw::Hertz)
+    runFn = uniform ? pick(Hertz{}, std::true_type{}) : pick(Hertz{}, std::false_type{});
+  else
+    runFn = uniform ? pick(Hooke{}, std::true_type{}) : pick(Hooke{}, std::false_type{});
 }
 
 void Simulation::Impl::ensureSizes() {
@@ -85,19 +143,103 @@ void Simulation::Impl::ensureSizes() {
   }
   wallFz.resize(n);
   floorFz.resize(n);
+  wallFlags.resize(n);
 }
 
-void Simulation::Impl::rebuild(const std::vector<Vec3>& from) {
-  list.build(from, p, cfg.skin, cfg.threads);
-  reacF.resize(list.entries());
-  reacT.resize(list.entries());
+// The particles are put in spatial order at a list build forced every kReorderEvery steps
+// (and whenever particles were added). A fixed schedule, not the builds the skin triggers:
+// the force sums depend on the particle order, so a schedule that did not depend on the skin
+// (or on forced rebuilds) keeps the trajectory independent of both, bit for bit.
+bool Simulation::Impl::reorderDue(int64_t step) { return step % kReorderEvery == 0; }
+
+void Simulation::Impl::reorderParticles() {
+  double rmax = 0;
+  for (double a : p.radius) rmax = std::max(rmax, a);
+  // Cells one grain wide: the order must not depend on the skin (see reorderDue).
+  const std::vector<int32_t> perm = spatialOrder(p.pos, p.immobile, 2 * rmax);
+  const int n = static_cast<int>(perm.size());
+  newIndex_.resize(n);
+  for (int k = 0; k < n; ++k) newIndex_[perm[k]] = k;
+  list.seedsRenumbered(&newIndex_, n, seeds_);
+  std::vector<Vec3> sv;
+  std::vector<double> sd;
+  std::vector<uint8_t> su;
+  std::vector<int64_t> si;
+  std::vector<int32_t> s32;
+  for (auto* v : {&p.pos, &p.vel, &p.omega, &p.force, &p.torque, &wallShear, &floorShear, &list.buildPos})
+    permute(*v, perm, sv);
+  for (auto* v : {&p.radius, &p.invMass, &p.invInertia, &p.mass, &wallFz, &floorFz}) permute(*v, perm, sd);
+  permute(p.immobile, perm, su);
+  permute(p.id, perm, si);
+  permute(order, perm, s32);
+  for (int k = 0; k < n; ++k) slotOf[order[k]] = k;
+  nMobile = 0;
+  for (int k = 0; k < n; ++k) nMobile += p.immobile[k] ? 0 : 1;
+}
+
+void Simulation::Impl::findWallCandidates() {
+  const int n = static_cast<int>(p.size());
+  const double R = cfg.cylinderRadius, skin = cfg.skin;
+  wallCand.clear();
+  std::fill(wallFlags.begin(), wallFlags.end(), 0);
+  for (int k = 0; k < n; ++k) {
+    uint8_t near = 0;
+    if (!p.immobile[k]) {
+      const Vec3 r = list.buildPos[k];
+      const double a = p.radius[k];
+      if (R > 0 && std::sqrt(r.x * r.x + r.y * r.y) + a > R - skin) near |= kNearSide;
+      if (cfg.hasFloor && r.z - cfg.floorZ - a < skin) near |= kNearFloor;
+    }
+    // A grain too far from a wall at the build to touch it before the next build (it moves
+    // less than half the skin) is not touching it now either: its spring is cleared here, as
+    // its wall test would clear it this step.
+    if (!(near & kNearSide)) {
+      wallFz[k] = 0;
+      if (wallFriction) wallShear[k] = {};
+    }
+    if (!(near & kNearFloor)) {
+      floorFz[k] = 0;
+      if (wallFriction) floorShear[k] = {};
+    }
+    wallFlags[k] = near;
+    if (near) wallCand.push_back(k);
+  }
+  for (int b = 0; b <= ForceBlocks::kBlocks; ++b)
+    candStart[b] = static_cast<int32_t>(std::lower_bound(wallCand.begin(), wallCand.end(), blocks.blockStart[b]) -
+                                        wallCand.begin());
+}
+
+// Rebuilds the list from the current positions (`fromNow`), or, when only the order changes,
+// from the positions of the last build: the same pairs, renumbered, so that the builds the
+// skin triggers stay where they were.
+void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
+  const size_t n = p.size();
+  if (reorder) reorderParticles();
+  else list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
+  if (fromNow || list.buildPos.size() != n) {
+    list.build(p.pos, p, cfg.skin, cfg.threads, &seeds_);
+  } else {
+    const int64_t builds = list.builds;
+    list.build(list.buildPos, p, cfg.skin, cfg.threads, &seeds_);
+    list.builds = builds;  // a renumbering, not a build
+  }
+  blocks.build(list, static_cast<int>(n), pairFriction);
+  findWallCandidates();
   listDirty = false;
+  pubStale = true;
+}
+
+double Simulation::Impl::maxDisplacement2() const {
+  double m = 0;
+  if (list.buildPos.size() != p.size()) return std::numeric_limits<double>::infinity();
+  for (int i = 0; i < nMobile; ++i) m = std::max(m, norm2(p.pos[i] - list.buildPos[i]));
+  return m;
 }
 
 template <NormalLaw L, bool PF, bool WF, bool Update>
-inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3& T, ContactRecord* rec,
-                                             int* nrec) {
-  const Vec3 r = p.pos[i];
+inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Vec3& F, Vec3& T,
+                                           ContactRecord* rec, int* nrec) {
+  const Vec3 r = p.pos[i], v = p.vel[i], w = p.omega[i];
   const double a = p.radius[i];
   const double m = p.mass[i];
   // Only a real step records the wall forces for observe(); an evaluation (contacts()) reads.
@@ -106,14 +248,14 @@ inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3&
     floorFz[i] = 0;
   }
   const double R = cfg.cylinderRadius;
-  if (R > 0) {
+  if (R > 0 && (near & kNearSide)) {
     const double rho2 = r.x * r.x + r.y * r.y;
     const double lim = R - a;
     if (lim <= 0 || rho2 > lim * lim) {
       const double rho = std::sqrt(rho2);
       // A particle on the axis can only touch a wall narrower than itself; any normal will do.
       const Vec3 n = rho > 0 ? Vec3{-r.x / rho, -r.y / rho, 0} : Vec3{1, 0, 0};
-      const Vec3 vrel = v - Vec3{0, 0, wallVelocity()} - a * cross(w, n);
+      const Vec3 vrel = v - Vec3{0, 0, vWall} - a * cross(w, n);
       Vec3 scratch{};
       Vec3& s = WF ? wallShear[i] : scratch;
       const ContactResult c =
@@ -126,7 +268,7 @@ inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3&
       wallShear[i] = {};
     }
   }
-  if (cfg.hasFloor) {
+  if (cfg.hasFloor && (near & kNearFloor)) {
     const double h = r.z - cfg.floorZ;
     if (h < a) {
       const Vec3 n{0, 0, 1};
@@ -144,138 +286,201 @@ inline void Simulation::Impl::wallContacts(int i, Vec3 v, Vec3 w, Vec3& F, Vec3&
   }
 }
 
-namespace {
-
-template <class Body>
-inline void staticFor(int n, Body& body) {
-#pragma omp for schedule(static)
-  for (int i = 0; i < n; ++i) body(i);
-}
-
-// Runs each stage over all particles, in order, every stage finished before the next starts.
-// A single thread runs plain loops: an OpenMP team of one still costs microseconds a region.
-template <class... Stages>
-inline void parallelStages(int n, int threads, Stages&... stages) {
-  if (threads <= 1) {
-    (..., [&] { for (int i = 0; i < n; ++i) stages(i); }());
-    return;
-  }
-#pragma omp parallel num_threads(threads)
-  { (..., staticFor(n, stages)); }
-}
-
-}  // namespace
-
-// One velocity-Verlet step (the integration LAMMPS's fix nve/sphere does):
-//   1. half kick + drift, tracking the largest displacement since the last list build;
-//   2. rebuild the neighbour list if that exceeds half the skin;
-//   3. pair forces, each particle writing its own sum and a reaction per list entry;
-//   4. gather the reactions, add walls, second half kick.
-// No atomics anywhere, and the summation order is fixed by the list, so the result is
-// bit-identical for any thread count.
-template <NormalLaw L, bool PF, bool WF, bool RotAlways>
-void Simulation::Impl::stepOnce(Impl& s) {
+// Velocity-Verlet steps (the integration LAMMPS's fix nve/sphere does), one OpenMP region for
+// as many steps as run without a list build. Each thread owns the particles of its blocks
+// (force_blocks.h) for the whole region:
+//   1. half kick + drift of its mobile grains, tracking the largest displacement since the
+//      list build; barrier; if any grain moved half the skin, leave the region to rebuild;
+//   2. pair forces of its blocks (Newton's third law inside a block, the cross buffer across);
+//      barrier;
+//   3. wall forces of its wall candidates, the cross-buffer gather and the second half kick.
+// Step 3 touches only the thread's own grains and step 1 of the next step too, so no barrier
+// is needed between them: two barriers a step. No atomics anywhere, and every sum runs in an
+// order fixed by the blocks and the list, so the result is bit-identical for any thread count.
+template <NormalLaw L, bool PF, bool WF, bool RotAlways, bool U>
+Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps, bool startAtForces) {
   constexpr bool Rot = PF || WF || RotAlways;  // without friction no torque can arise
-  ParticleArrays& p = s.p;
-  const int n = static_cast<int>(p.size());
-  const double dt = s.cfg.dt, half = 0.5 * dt;
-  // Largest squared displacement since the list build, one slot per thread (padded apart).
   constexpr int kPad = 8;
-  double* threadMax = s.threadMax.data();
-  for (int t = 0; t < s.cfg.threads; ++t) threadMax[t * kPad] = 0;
-  auto drift = [&](int i) {
-    if (p.immobile[i]) return;
-    p.vel[i] += (half * p.invMass[i]) * p.force[i];
-    p.pos[i] += dt * p.vel[i];
-    if constexpr (Rot) p.omega[i] += (half * p.invInertia[i]) * p.torque[i];
-    double& m = threadMax[omp_get_thread_num() * kPad];
-    m = std::max(m, norm2(p.pos[i] - s.list.buildPos[i]));
-  };
-  parallelStages(n, s.cfg.threads, drift);
-  double maxDisp2 = 0;
-  for (int t = 0; t < s.cfg.threads; ++t) maxDisp2 = std::max(maxDisp2, threadMax[t * kPad]);
-  s.time += dt;
-  ++s.steps;
-  const double halfSkin = 0.5 * s.cfg.skin;
-  if (s.listDirty || s.cfg.forceRebuildEveryStep || maxDisp2 > halfSkin * halfSkin) s.rebuild(p.pos);
-
+  ParticleArrays& p = s.p;
+  const int T = s.team();
+  const int nMob = s.nMobile;
+  const double dt = s.cfg.dt, half = 0.5 * dt;
+  const double halfSkin2 = 0.25 * s.cfg.skin * s.cfg.skin;
+  const bool forced = s.cfg.forceRebuildEveryStep;
   const Vec3 g = s.cfg.gravity;
   const double mu = s.cfg.contact.mu;
+  const LawConstants lc = s.lc;
+  // Raw restrict pointers: the stores below cannot then alias the particle arrays, so the
+  // compiler keeps array bases and per-particle values in registers across the inner loops.
   const int32_t* __restrict off = s.list.offsets.data();
   const int32_t* __restrict partner = s.list.partner.data();
   Vec3* __restrict shear = PF ? s.list.shear.data() : nullptr;
-  Vec3* __restrict reacF = s.reacF.data();
-  Vec3* __restrict reacT = s.reacT.data();
-  const LawConstants lc = s.lc;
-  // Dashpots see the half-step velocities, as in LAMMPS (tests measure what that costs).
-  const Vec3* __restrict vp = p.vel.data();
-  const Vec3* __restrict wp = p.omega.data();
-  // Raw restrict pointers: the stores below cannot then alias the particle arrays, so the
-  // compiler keeps array bases and per-particle values in registers across the inner loop.
-  const Vec3* __restrict pos = p.pos.data();
-  const double* __restrict rad = p.radius.data();
-  const double* __restrict invMass = p.invMass.data();
-  const double* __restrict mass = p.mass.data();
-  const uint8_t* __restrict immobile = p.immobile.data();
+  const int32_t* __restrict crossBegin = s.blocks.crossBegin.data();
+  const int32_t* __restrict crossSlot = s.blocks.crossSlot.data();
+  const int32_t* __restrict revOff = s.blocks.revOffsets.data();
+  const int32_t* __restrict revSlots = s.blocks.revSlots.data();
+  Vec3* __restrict crossF = s.blocks.crossF.data();
+  Vec3* __restrict crossT = PF ? s.blocks.crossT.data() : nullptr;
+  Vec3* __restrict pos = p.pos.data();
+  Vec3* __restrict vel = p.vel.data();
+  Vec3* __restrict omega = p.omega.data();
   Vec3* __restrict force = p.force.data();
   Vec3* __restrict torque = p.torque.data();
-  auto pairs = [&](int i) {
-      const Vec3 ri = pos[i], vi = vp[i], wi = wp[i];
-      const double ai = rad[i], imi = invMass[i];
-      Vec3 F = immobile[i] ? Vec3{} : mass[i] * g;
-      Vec3 T{};
-      const int eEnd = off[i + 1];
+  const Vec3* __restrict buildPos = s.list.buildPos.data();
+  const double* __restrict rad = p.radius.data();
+  const double* __restrict invMass = p.invMass.data();
+  const double* __restrict invInertia = p.invInertia.data();
+  const double* __restrict mass = p.mass.data();
+  const int32_t* __restrict cand = s.wallCand.data();
+  const uint8_t* __restrict wallFlags = s.wallFlags.data();
+  double* threadMax = s.threadMax.data();
+  // Grain properties: constants when every grain is alike (the same values the arrays hold,
+  // combined by the same operations, so both paths give the same bits).
+  auto radiusOf = [&](int k) { if constexpr (U) return s.uRadius; else return rad[k]; };
+  auto invMassOf = [&](int k) { if constexpr (U) return k < nMob ? s.uInvMass : 0.0; else return invMass[k]; };
+  auto invInertiaOf = [&](int k) { if constexpr (U) return s.uInvInertia; else return invInertia[k]; };
+  auto massOf = [&](int k) { if constexpr (U) return s.uMass; else return mass[k]; };
+  const double rsU = s.uRadius + s.uRadius;
+  const double meffMobile = 1.0 / (s.uInvMass + s.uInvMass), meffBase = 1.0 / (s.uInvMass + 0.0);
+
+  auto pairBlock = [&](int b0, int b1) {
+    for (int k = b0; k < b1; ++k) {
+      force[k] = k < nMob ? massOf(k) * g : Vec3{};
+      if constexpr (Rot) torque[k] = {};
+    }
+    for (int i = b0; i < b1; ++i) {
+      const Vec3 ri = pos[i], vi = vel[i], wi = omega[i];
+      const double ai = radiusOf(i);
+      const double imi = invMassOf(i);
+      Vec3 Fi{}, Ti{};
+      const int split = crossBegin[i], eEnd = off[i + 1];
+      Vec3* __restrict cf = crossF + (crossSlot[i] - split);
+      Vec3* __restrict ct = PF ? crossT + (crossSlot[i] - split) : nullptr;
       for (int e = off[i]; e < eEnd; ++e) {
         const int j = partner[e];
+        const bool local = e < split;
         const Vec3 d = ri - pos[j];
         const double r2 = norm2(d);
-        const double rs = ai + rad[j];
+        const double aj = radiusOf(j);
+        const double rs = U ? rsU : ai + aj;
         if (r2 >= rs * rs) {
           if constexpr (PF) shear[e] = {};
-          reacF[e] = {};
-          if constexpr (PF) reacT[e] = {};
+          if (!local) {
+            cf[e] = {};
+            if constexpr (PF) ct[e] = {};
+          }
           continue;
         }
         const double r = std::sqrt(r2);
         const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
-        Vec3 vrel = vi - vp[j];
+        Vec3 vrel = vi - vel[j];
         // The rotational part of the surface velocity is tangential: only friction sees it.
-        if constexpr (PF) vrel -= cross(ai * wi + rad[j] * wp[j], nrm);
-        const double meff = 1.0 / (imi + invMass[j]);
+        if constexpr (PF) vrel -= cross(ai * wi + aj * omega[j], nrm);
+        double meff;
+        if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
+        else meff = 1.0 / (imi + invMass[j]);
         Vec3 dummy{};
         const ContactResult c =
             contactForce<L, PF, true>(rs - r, nrm, vrel, meff, mu, lc, PF ? shear[e] : dummy);
-        F += c.force;
-        reacF[e] = c.force;
-        if constexpr (PF) {
-          T -= ai * c.nxFt;
-          reacT[e] = c.nxFt;
+        Fi += c.force;
+        if constexpr (PF) Ti -= ai * c.nxFt;
+        if (local) {
+          force[j] -= c.force;
+          if constexpr (PF) torque[j] -= aj * c.nxFt;
+        } else {
+          cf[e] = c.force;
+          if constexpr (PF) ct[e] = c.nxFt;
         }
       }
-      force[i] = F;
-      if constexpr (Rot) torque[i] = T;
+      force[i] += Fi;
+      if constexpr (Rot) torque[i] += Ti;
+    }
   };
-    const int32_t* roff = s.list.revOffsets.data();
-    const int32_t* rent = s.list.revEntries.data();
-  auto gather = [&](int k) {
-      Vec3 F = p.force[k], T{};
-      if constexpr (Rot) T = p.torque[k];
-      const double ak = p.radius[k];
-      for (int q = roff[k]; q < roff[k + 1]; ++q) {
-        const int e = rent[q];
-        F -= reacF[e];
-        if constexpr (PF) T -= ak * reacT[e];
+
+  RunResult result;
+  auto body = [&](int tid) {
+    int r0, r1;
+    s.blocks.range(tid, T, r0, r1);
+    const int m0 = std::min(r0, nMob), m1 = std::min(r1, nMob);
+    const int bFirst = tid * ForceBlocks::kBlocks / T, bLast = (tid + 1) * ForceBlocks::kBlocks / T;
+    const int c0 = s.candStart[bFirst], c1 = s.candStart[bLast];
+    // Every thread keeps the same clock and counter (the same operations on the same values).
+    double t = s.time;
+    int64_t stepsDone = s.steps;
+    const bool clock = s.timing && tid == 0;
+    StageClock sc(clock);
+    auto sync = [T] {
+      if (T > 1) {
+#pragma omp barrier
       }
-      if (!p.immobile[k]) {
-        s.wallContacts<L, PF, WF, true>(k, vp[k], wp[k], F, T, nullptr, nullptr);
-        p.vel[k] += (half * p.invMass[k]) * F;
-        if constexpr (Rot) p.omega[k] += (half * p.invInertia[k]) * T;
+    };
+    bool atForces = startAtForces;
+    int64_t k = 0;
+    bool rebuild = false;
+    for (;;) {
+      if (!atForces) {
+        if (k == maxSteps) break;
+        double md = 0;
+        for (int i = m0; i < m1; ++i) {
+          vel[i] += (half * invMassOf(i)) * force[i];
+          pos[i] += dt * vel[i];
+          if constexpr (Rot) omega[i] += (half * invInertiaOf(i)) * torque[i];
+          md = std::max(md, norm2(pos[i] - buildPos[i]));
+        }
+        threadMax[tid * kPad] = md;
+        t += dt;
+        ++stepsDone;
+        sync();
+        double maxDisp2 = 0;
+        for (int q = 0; q < T; ++q) maxDisp2 = std::max(maxDisp2, threadMax[q * kPad]);
+        sc.lap(s.times.drift);
+        if (forced || maxDisp2 > halfSkin2 || reorderDue(stepsDone)) { rebuild = true; break; }
       }
-      p.force[k] = F;
-      if constexpr (Rot) p.torque[k] = T;
+      atForces = false;
+      const double vWall = s.program.velocity(t - s.programStart);
+      for (int b = bFirst; b < bLast; ++b) pairBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
+      sync();
+      sc.lap(s.times.pairForces);
+      for (int c = c0; c < c1; ++c) {
+        const int i = cand[c];
+        Vec3 F = force[i], Tq = torque[i];
+        s.wallContacts<L, PF, WF, true>(i, wallFlags[i], vWall, F, Tq, nullptr, nullptr);
+        force[i] = F;
+        if constexpr (Rot) torque[i] = Tq;
+      }
+      sc.lap(s.times.walls);
+      for (int i = r0; i < r1; ++i) {
+        Vec3 F = force[i], Tq{};
+        if constexpr (Rot) Tq = torque[i];
+        const double ai = radiusOf(i);
+        for (int q = revOff[i]; q < revOff[i + 1]; ++q) {
+          const int slot = revSlots[q];
+          F -= crossF[slot];
+          if constexpr (PF) Tq -= ai * crossT[slot];
+        }
+        if (i < nMob) {
+          vel[i] += (half * invMassOf(i)) * F;
+          if constexpr (Rot) omega[i] += (half * invInertiaOf(i)) * Tq;
+        }
+        force[i] = F;
+        if constexpr (Rot) torque[i] = Tq;
+      }
+      sc.lap(s.times.kick);
+      ++k;
+    }
+    if (tid == 0) {
+      s.time = t;
+      s.steps = stepsDone;
+      result = {k, rebuild};
+    }
   };
-  // Every pair sum and reaction must exist before any particle gathers: two stages.
-  parallelStages(n, s.cfg.threads, pairs, gather);
+  if (T <= 1) {
+    body(0);
+  } else {
+#pragma omp parallel num_threads(T)
+    body(omp_get_thread_num());
+  }
+  return result;
 }
 
 double Simulation::Impl::maxOverlap() const {
@@ -327,6 +532,21 @@ bool Simulation::Impl::check(NumericalError* err) const {
   return true;
 }
 
+const ParticleArrays& Simulation::Impl::outside() const {
+  if (!pubStale) return pub;
+  const size_t n = p.size();
+  auto out = [&](const auto& in, auto& to) {
+    to.resize(n);
+    for (size_t k = 0; k < n; ++k) to[order[k]] = in[k];
+  };
+  out(p.pos, pub.pos); out(p.vel, pub.vel); out(p.omega, pub.omega); out(p.force, pub.force);
+  out(p.torque, pub.torque); out(p.radius, pub.radius); out(p.invMass, pub.invMass);
+  out(p.invInertia, pub.invInertia); out(p.immobile, pub.immobile); out(p.mass, pub.mass);
+  out(p.id, pub.id);
+  pubStale = false;
+  return pub;
+}
+
 Simulation::Simulation(const SceneConfig& config) : impl_(std::make_unique<Impl>()) {
   if (!(config.dt > 0)) throw std::invalid_argument("SceneConfig.dt must be > 0");
   if (config.skin < 0) throw std::invalid_argument("SceneConfig.skin must be >= 0");
@@ -342,21 +562,26 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 size_t Simulation::addParticle(Vec3 pos, double radius, double mass, bool immobile, Vec3 vel,
                                Vec3 omega) {
   if (!(radius > 0) || !(mass > 0)) throw std::invalid_argument("particle radius and mass must be > 0");
-  ParticleArrays& p = impl_->p;
+  Impl& s = *impl_;
+  ParticleArrays& p = s.p;
+  const int32_t index = static_cast<int32_t>(p.size());
   p.pos.push_back(pos);
   p.vel.push_back(immobile ? Vec3{} : vel);
   p.omega.push_back(immobile ? Vec3{} : omega);
-  p.force.push_back(immobile ? Vec3{} : mass * impl_->cfg.gravity);
+  p.force.push_back(immobile ? Vec3{} : mass * s.cfg.gravity);
   p.torque.push_back({});
   p.radius.push_back(radius);
   p.mass.push_back(mass);
   p.invMass.push_back(immobile ? 0.0 : 1.0 / mass);
   p.invInertia.push_back(immobile ? 0.0 : 1.0 / (0.4 * mass * radius * radius));
   p.immobile.push_back(immobile ? 1 : 0);
-  p.id.push_back(static_cast<int64_t>(p.id.size()));
-  impl_->ensureSizes();
-  impl_->listDirty = true;
-  return p.size() - 1;
+  p.id.push_back(index);
+  s.order.push_back(index);
+  s.slotOf.push_back(index);
+  s.ensureSizes();
+  s.listDirty = true;
+  s.pubStale = true;
+  return index;
 }
 
 void Simulation::setWallProgram(const WallProgram& program) {
@@ -367,16 +592,42 @@ void Simulation::setWallProgram(const WallProgram& program) {
 bool Simulation::step(int64_t n, NumericalError* error) {
   Impl& s = *impl_;
   if (s.list.buildPos.size() != s.p.size()) s.listDirty = true;
-  if (s.listDirty) s.rebuild(s.p.pos);
+  if (s.listDirty) {
+    s.classify();
+    s.rebuild(true, true);
+  }
   constexpr int64_t kCheckEvery = 200;
-  for (int64_t k = 0; k < n; ++k) {
-    s.stepFn(s);
-    if ((s.steps % kCheckEvery == 0 || k == n - 1) && !s.check(error)) return false;
+  s.pubStale = true;
+  int64_t k = 0;
+  while (k < n) {
+    const int64_t chunk = std::min(n - k, kCheckEvery - s.steps % kCheckEvery);
+    int64_t done = 0;
+    bool atForces = false;
+    while (done < chunk) {
+      const Impl::RunResult r = s.runFn(s, chunk - done, atForces);
+      done += r.completed;
+      atForces = r.needRebuild;
+      if (r.needRebuild) {
+        StageClock sc(s.timing);
+        const double h = 0.5 * s.cfg.skin;
+        s.rebuild(Impl::reorderDue(s.steps), s.cfg.forceRebuildEveryStep || s.maxDisplacement2() > h * h);
+        sc.lap(s.times.rebuild);
+        ++s.times.rebuilds;
+      }
+    }
+    k += chunk;
+    if (s.timing) s.times.steps += chunk;
+    if (s.steps % kCheckEvery == 0 || k == n) {
+      StageClock sc(s.timing);
+      const bool ok = s.check(error);
+      sc.lap(s.times.checks);
+      if (!ok) return false;
+    }
   }
   return true;
 }
 
-const ParticleArrays& Simulation::particles() const { return impl_->p; }
+const ParticleArrays& Simulation::particles() const { return impl_->outside(); }
 const SceneConfig& Simulation::config() const { return impl_->cfg; }
 double Simulation::time() const { return impl_->time; }
 int64_t Simulation::stepCount() const { return impl_->steps; }
@@ -388,6 +639,25 @@ void Simulation::setThreads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   impl_->cfg.threads = threads;
   impl_->threadMax.assign(8 * threads, 0.0);
+}
+void Simulation::setStageTiming(bool on) {
+  impl_->timing = on;
+  impl_->times = {};
+}
+StageTimings Simulation::stageTimings() const { return impl_->times; }
+
+size_t Simulation::memoryBytes() const {
+  const Impl& s = *impl_;
+  auto vb = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const ParticleArrays* arrays[] = {&s.p, &s.pub};
+  size_t b = 0;
+  for (const ParticleArrays* a : arrays)
+    b += vb(a->pos) + vb(a->vel) + vb(a->omega) + vb(a->force) + vb(a->torque) + vb(a->radius) +
+         vb(a->invMass) + vb(a->invInertia) + vb(a->immobile) + vb(a->mass) + vb(a->id);
+  b += vb(s.order) + vb(s.slotOf) + vb(s.wallShear) + vb(s.floorShear) + vb(s.wallFz) +
+       vb(s.floorFz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
+       vb(s.seeds_.partner) + vb(s.seeds_.shear);
+  return b + s.list.bytes() + s.blocks.bytes();
 }
 
 Observables Simulation::observe() const {
@@ -423,6 +693,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
   if (s.list.buildPos.size() != s.p.size()) return out;
   const ParticleArrays& p = s.p;
   const int n = static_cast<int>(p.size());
+  const double vWall = s.wallVelocity();
   auto run = [&](auto lawTag, auto pfTag, auto wfTag) {
     constexpr NormalLaw L = decltype(lawTag)::value;
     constexpr bool PF = decltype(pfTag)::value, WF = decltype(wfTag)::value;
@@ -437,14 +708,17 @@ std::vector<ContactRecord> Simulation::contacts() const {
         Vec3 sh = PF ? s.list.shear[e] : Vec3{};
         const ContactResult c = contactForce<L, PF, false>(rs - r, nrm, vrel, 1.0 / (p.invMass[i] + p.invMass[j]),
                                                            s.cfg.contact.mu, s.lc, sh);
-        out.push_back({ContactKind::Pair, i, j, d, c.force, c.fn, c.ft, rs - r});
+        out.push_back({ContactKind::Pair, s.order[i], s.order[j], d, c.force, c.fn, c.ft, rs - r});
       }
       if (p.immobile[i]) continue;
       ContactRecord rec[2];
       int nrec = 0;
       Vec3 F{}, T{};
-      s.wallContacts<L, PF, WF, false>(i, p.vel[i], p.omega[i], F, T, rec, &nrec);
-      for (int k = 0; k < nrec; ++k) out.push_back(rec[k]);
+      s.wallContacts<L, PF, WF, false>(i, kNearSide | kNearFloor, vWall, F, T, rec, &nrec);
+      for (int k = 0; k < nrec; ++k) {
+        rec[k].i = s.order[i];
+        out.push_back(rec[k]);
+      }
     }
   };
   using H = std::integral_constant<NormalLaw, NormalLaw::Hooke>;
@@ -487,24 +761,31 @@ double Simulation::potentialEnergy() const {
 
 EngineState Simulation::saveState() const {
   const Impl& s = *impl_;
+  const size_t n = s.p.size();
   EngineState st;
-  st.particles = s.p;
+  st.particles = s.outside();
+  st.order = s.order;
+  auto outsideOrder = [&](const std::vector<Vec3>& in) {
+    std::vector<Vec3> to(in.size() == n ? n : 0);
+    if (!to.empty())
+      for (size_t k = 0; k < n; ++k) to[s.order[k]] = in[k];
+    return to;
+  };
   st.time = s.time;
   st.programStart = s.programStart;
   st.program = s.program;
   st.stepCount = s.steps;
-  st.buildPos = s.list.buildPos;
+  st.buildPos = outsideOrder(s.list.buildPos);
   st.rebuildCount = s.list.builds;
-  if (s.pairFriction && s.list.buildPos.size() == s.p.size()) {
-    const int n = static_cast<int>(s.p.size());
-    for (int i = 0; i < n; ++i)
+  if (s.pairFriction && s.list.buildPos.size() == n) {
+    for (size_t i = 0; i < n; ++i)
       for (int e = s.list.offsets[i]; e < s.list.offsets[i + 1]; ++e) {
         const Vec3 sh = s.list.shear[e];
-        if (sh.x != 0 || sh.y != 0 || sh.z != 0) st.pairSprings.push_back({i, s.list.partner[e], sh});
+        if (sh.x != 0 || sh.y != 0 || sh.z != 0) st.pairSprings.push_back({s.order[i], s.order[s.list.partner[e]], sh});
       }
   }
-  st.sideWallSprings = s.wallShear;
-  st.floorSprings = s.floorShear;
+  st.sideWallSprings = outsideOrder(s.wallShear);
+  st.floorSprings = outsideOrder(s.floorShear);
   return st;
 }
 
@@ -515,16 +796,55 @@ void Simulation::loadState(const EngineState& st) {
   for (auto sz : {q.vel.size(), q.omega.size(), q.force.size(), q.torque.size(), q.radius.size(),
                   q.invMass.size(), q.invInertia.size(), q.immobile.size(), q.mass.size(), q.id.size()})
     if (sz != n) throw std::invalid_argument("engine state: particle arrays differ in length");
-  s.p = st.particles;
+  for (const EngineState::PairSpring& ps : st.pairSprings)
+    if (ps.i < 0 || static_cast<size_t>(ps.i) >= n || ps.j < 0 || static_cast<size_t>(ps.j) >= n)
+      throw std::invalid_argument("engine state: spring refers to a missing particle");
+  // The saved internal order, if it is a permutation (else the insertion order). The step needs
+  // the mobile grains first: an order without that is replaced by the spatial order.
+  std::vector<int32_t> order(n);
+  bool validPerm = st.order.size() == n;
+  if (validPerm) {
+    std::vector<uint8_t> seen(n, 0);
+    for (int32_t o : st.order) {
+      if (o < 0 || static_cast<size_t>(o) >= n || seen[o]) { validPerm = false; break; }
+      seen[o] = 1;
+    }
+  }
+  for (size_t k = 0; k < n; ++k) order[k] = validPerm ? st.order[k] : static_cast<int32_t>(k);
+  size_t mobile = 0;
+  for (size_t i = 0; i < n; ++i) mobile += q.immobile[i] ? 0 : 1;
+  bool reorder = false;
+  for (size_t k = 0; k < n; ++k)
+    if ((k < mobile) != (q.immobile[order[k]] == 0)) { reorder = true; break; }
+  auto inside = [&](const auto& in, auto& to) {
+    to.resize(in.size());
+    if (in.size() == n)
+      for (size_t k = 0; k < n; ++k) to[k] = in[order[k]];
+  };
+  ParticleArrays& p = s.p;
+  inside(q.pos, p.pos); inside(q.vel, p.vel); inside(q.omega, p.omega); inside(q.force, p.force);
+  inside(q.torque, p.torque); inside(q.radius, p.radius); inside(q.invMass, p.invMass);
+  inside(q.invInertia, p.invInertia); inside(q.immobile, p.immobile); inside(q.mass, p.mass);
+  inside(q.id, p.id);
+  s.order = order;
+  s.slotOf.resize(n);
+  for (size_t k = 0; k < n; ++k) s.slotOf[order[k]] = static_cast<int32_t>(k);
+  s.nMobile = static_cast<int>(mobile);
   s.time = st.time;
   s.programStart = st.programStart;
   s.program = st.program;
   s.steps = st.stepCount;
+  s.wallShear.clear();
+  s.floorShear.clear();
   s.ensureSizes();
   if (s.wallFriction) {
-    if (st.sideWallSprings.size() == n) s.wallShear = st.sideWallSprings;
-    if (st.floorSprings.size() == n) s.floorShear = st.floorSprings;
+    if (st.sideWallSprings.size() == n) inside(st.sideWallSprings, s.wallShear);
+    if (st.floorSprings.size() == n) inside(st.floorSprings, s.floorShear);
   }
+  std::fill(s.wallFz.begin(), s.wallFz.end(), 0.0);
+  std::fill(s.floorFz.begin(), s.floorFz.end(), 0.0);
+  s.classify();
+  s.pubStale = true;
   auto freshList = [&] {
     s.list = NeighborList{};
     s.list.keepShear = s.pairFriction;
@@ -536,35 +856,36 @@ void Simulation::loadState(const EngineState& st) {
   auto attachSprings = [&](bool dropSeparated) {
     if (!s.pairFriction) return true;
     for (const EngineState::PairSpring& ps : st.pairSprings) {
-      if (ps.i < 0 || static_cast<size_t>(ps.i) >= n || ps.j < 0 || static_cast<size_t>(ps.j) >= n)
-        throw std::invalid_argument("engine state: spring refers to a missing particle");
-      bool found = false;
-      for (int e = s.list.offsets[ps.i]; e < s.list.offsets[ps.i + 1]; ++e)
-        if (s.list.partner[e] == ps.j) { s.list.shear[e] = ps.s; found = true; break; }
-      if (found) continue;
+      const int a = s.slotOf[ps.i], b = s.slotOf[ps.j];
+      const int e = s.list.find(std::min(a, b), std::max(a, b));
+      // A saved spring is i's displacement against j; the entry's owner is the lower slot.
+      if (e >= 0) { s.list.shear[e] = a < b ? ps.s : -ps.s; continue; }
       if (!dropSeparated) return false;
-      if (norm(s.p.pos[ps.i] - s.p.pos[ps.j]) < s.p.radius[ps.i] + s.p.radius[ps.j])
+      if (norm(p.pos[a] - p.pos[b]) < p.radius[a] + p.radius[b])
         throw std::invalid_argument("engine state: spring of a touching pair not in the neighbour list");
     }
     return true;
   };
-  freshList();
-  // Rebuild from the positions of the saved list so the entry order, and with it the summation
-  // order, matches the run that saved this state: the continuation is then bit-identical.
+  // Rebuild from the positions of the saved list, in the saved order, so the entries, blocks
+  // and with them the summation order match the run that saved this state: the continuation
+  // is then bit-identical.
   bool attached = false;
   if (st.buildPos.size() == n) {
-    std::vector<Vec3> from = st.buildPos;
-    s.rebuild(from);
+    for (size_t k = 0; k < n; ++k) p.pos[k] = st.buildPos[order[k]];
+    freshList();
+    s.rebuild(reorder, true);
+    for (size_t k = 0; k < n; ++k) p.pos[k] = q.pos[s.order[k]];
+    reorder = false;
     attached = attachSprings(false);
   }
   if (!attached) {
     // No saved list, or one a larger skin made (a state continued under another skin): the
     // list from the positions now holds every touching pair, which is all a spring needs.
     freshList();
-    std::vector<Vec3> from = s.p.pos;
-    s.rebuild(from);
+    s.rebuild(reorder, true);
     attachSprings(true);
   }
+  s.pubStale = true;
   s.list.builds = st.rebuildCount;
 }
 

@@ -10,7 +10,8 @@ namespace silodem::studies {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'I', 'L', 'O', 'D', 'E', 'M', 1};
-constexpr uint32_t kVersion = 1;
+// Version 2 added the engine's internal particle order, which a continuation needs to sum forces in the same order; version 1 files still read.
+constexpr uint32_t kVersion = 2;
 
 class Writer {
  public:
@@ -80,6 +81,7 @@ std::string encodeState(const EngineState& s, const nlohmann::json& header) {
   w.array(s.pairSprings);
   w.array(s.sideWallSprings);
   w.array(s.floorSprings);
+  w.array(s.order);
   w.pod(stateChecksum(w.out.data(), w.out.size()));
   return w.out;
 }
@@ -97,8 +99,8 @@ EngineState decodeState(const std::string& bytes, nlohmann::json& header, const 
   Reader r(bytes, body, what);
   r.pos = sizeof kMagic;
   const uint32_t version = r.pod<uint32_t>("version");
-  if (version != kVersion)
-    r.fail("format version " + std::to_string(version) + ", this build reads " + std::to_string(kVersion));
+  if (version < 1 || version > kVersion)
+    r.fail("format version " + std::to_string(version) + ", this build reads 1 to " + std::to_string(kVersion));
   const uint64_t hn = r.pod<uint64_t>("header length");
   r.need(hn, "header");
   try {
@@ -121,6 +123,9 @@ EngineState decodeState(const std::string& bytes, nlohmann::json& header, const 
   s.pairSprings = r.array<EngineState::PairSpring>("pairSprings");
   s.sideWallSprings = r.array<Vec3>("sideWallSprings");
   s.floorSprings = r.array<Vec3>("floorSprings");
+  if (version >= 2) {
+    s.order = r.array<int32_t>("order");
+  }
   if (r.pos != body) r.fail("trailing bytes after the state");
   const size_t n = p.pos.size();
   for (size_t sz : {p.vel.size(), p.omega.size(), p.force.size(), p.torque.size(), p.radius.size(),
@@ -132,6 +137,9 @@ EngineState decodeState(const std::string& bytes, nlohmann::json& header, const 
     if (ps.i < 0 || ps.j < 0 || static_cast<size_t>(ps.i) >= n || static_cast<size_t>(ps.j) >= n)
       r.fail("a contact spring refers to a particle that does not exist");
   if (!s.buildPos.empty() && s.buildPos.size() != n) r.fail("neighbour positions do not match the particles");
+  if (!s.order.empty() && s.order.size() != n) r.fail("the particle order does not match the particles");
+  for (int32_t o : s.order)
+    if (o < 0 || static_cast<size_t>(o) >= n) r.fail("the particle order refers to a particle that does not exist");
   return s;
 }
 

@@ -29,6 +29,7 @@ struct SceneConfig {
     bool tangential = false;     // the frictional kernels and their springs even at mu = 0
     bool rotation = false;       // integrate rotation even where no torque can arise
     bool immobilePairs = false;  // list (and compute) pairs of two immobile base grains
+    bool perGrainProperties = false;  // read radius and mass per grain even when all are alike
   } extraWork;
 };
 
@@ -58,9 +59,13 @@ struct Observables {
   double mobileMass = 0;
 };
 
-// Complete restartable state: enough to continue bit-identically on the same thread count.
+// Complete restartable state: enough to continue bit-identically (on any thread count).
+// Particles, springs and positions are in the order the particles were added (index = the
+// index of particles()); `order` is how the engine stores them internally (see spatial order),
+// so that a continuation sums forces in the same order as the run that saved the state.
 struct EngineState {
   ParticleArrays particles;
+  std::vector<int32_t> order;   // internal slot -> particle index; empty: not known
   double time = 0;
   double programStart = 0;
   WallProgram program;
@@ -71,6 +76,13 @@ struct EngineState {
   std::vector<PairSpring> pairSprings;
   std::vector<Vec3> sideWallSprings, floorSprings;  // per particle (empty if frictionless)
   int64_t rebuildCount = 0;
+};
+
+// Wall time of each stage of the step, summed since timing was switched on (bench only; the
+// times are those of thread 0, waits for the other threads included).
+struct StageTimings {
+  double drift = 0, rebuild = 0, pairForces = 0, walls = 0, kick = 0, checks = 0;
+  int64_t steps = 0, rebuilds = 0;
 };
 
 struct NumericalError {
@@ -92,7 +104,6 @@ class Simulation {
   // Adds a sphere of the given radius and mass; immobile spheres form the rough base.
   size_t addParticle(Vec3 pos, double radius, double mass, bool immobile = false,
                      Vec3 vel = {}, Vec3 omega = {});
-  void removeParticlesAbove(double z);  // drops particles (pour overshoot); resets the list
 
   // Starts the side wall program at the current time.
   void setWallProgram(const WallProgram& program);
@@ -116,6 +127,12 @@ class Simulation {
   void setMaxOverlapAllowed(double d);
   void setMaxSpeedAllowed(double v);
   void setThreads(int threads);
+
+  // Bench aids: per-stage wall times (off by default; switching on resets them), and the
+  // bytes the engine holds for this scene.
+  void setStageTiming(bool on);
+  StageTimings stageTimings() const;
+  size_t memoryBytes() const;
 
   EngineState saveState() const;
   void loadState(const EngineState& state);

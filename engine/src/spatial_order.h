@@ -1,0 +1,26 @@
+#pragma once
+// The order particles are stored in: mobile grains cell by cell (z, then y, then x), then the
+// immobile base grains, also cell by cell. Neighbours in space are then neighbours in memory,
+// and the integration loops run over the mobile range without a test per grain.
+#include <cstdint>
+#include <vector>
+
+#include "silodem/engine/particles.h"
+
+namespace silodem {
+
+// perm[k] = the current index of the particle that goes to slot k. Stable: within a cell the
+// current order is kept, so the result depends only on the positions and the current order.
+std::vector<int32_t> spatialOrder(const std::vector<Vec3>& pos, const std::vector<uint8_t>& immobile,
+                                  double cellSize);
+
+// Applies perm to an array (v'[k] = v[perm[k]]); arrays of another length are left alone.
+template <class T>
+void permute(std::vector<T>& v, const std::vector<int32_t>& perm, std::vector<T>& scratch) {
+  if (v.size() != perm.size()) return;
+  scratch.resize(v.size());
+  for (size_t k = 0; k < perm.size(); ++k) scratch[k] = v[perm[k]];
+  v.swap(scratch);
+}
+
+}  // namespace silodem
