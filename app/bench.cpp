@@ -42,6 +42,7 @@ int runBench(const BenchOptions& o) {
   nlohmann::json out;
   out["variant"] = o.variant;
   out["steps"] = o.steps;
+  out["fixed_team"] = o.fixedTeam;
   out["dt"] = 1e-4;
   out["skin"] = SceneConfig{}.skin;
   out["particle_steps_counts"] = "all particles (mobile and base) per step, as LAMMPS counts atoms";
@@ -59,7 +60,7 @@ int runBench(const BenchOptions& o) {
     jc["particles"] = pk.state.particles.size();
     jc["radius"] = cs.radius;
     for (int t : o.threads) {
-      const Timing tm = timeSteps(pk, t, o.steps);
+      const Timing tm = timeSteps(pk, t, o.steps, {}, o.fixedTeam);
       const double perGrain = static_cast<double>(tm.engineBytes) / static_cast<double>(pk.state.particles.size());
       // Stage times per step; thread 0's view, so with several threads each includes the wait
       // for the others at the stage's end.
@@ -70,10 +71,11 @@ int runBench(const BenchOptions& o) {
                                      {"gather_and_kick", st.kick * us},   {"checks", st.checks * us}};
       if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
-                    "(%.2f s, %lld rebuilds, %.1f neighbours and %.2f contacts per particle, %.0f B a grain)\n",
+                    "(%.2f s, %lld rebuilds, %.1f neighbours and %.2f contacts per particle, %.0f B a grain, "
+                    "ended on %d thread%s)\n",
                     cs.name, pk.state.particles.size(), cs.radius, t, o.steps, SceneConfig{}.skin, tm.rate,
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
-                    tm.contactsPerParticle, perGrain);
+                    tm.contactsPerParticle, perGrain, tm.activeThreads, tm.activeThreads == 1 ? "" : "s");
         std::printf("      us a step: drift %.1f, list build %.1f, pair forces %.1f, walls %.1f, gather+kick %.1f, "
                     "checks %.1f\n", st.drift * us, st.rebuild * us, st.pairForces * us, st.walls * us,
                     st.kick * us, st.checks * us);
@@ -83,6 +85,7 @@ int runBench(const BenchOptions& o) {
                                           {"neighbors_per_particle", tm.neighborsPerParticle},
                                           {"contacts_per_particle", tm.contactsPerParticle},
                                           {"ns_per_particle_step", 1e9 / tm.rate},
+                                          {"active_threads_at_end", tm.activeThreads},
                                           {"stage_microseconds_per_step", stages}};
       jc["engine_bytes_per_particle"] = perGrain;
       if (std::string(cs.name) == "small" && t == 1) headline = tm.rate;

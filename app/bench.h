@@ -15,6 +15,7 @@ struct BenchOptions {
   std::string lammpsData;   // if set: write the small packing as a LAMMPS data file
   std::string variant = "paper";  // "paper", "frictionless": which scene to time
   std::string cacheDir = "silodem-out/bench-cache";  // settled packings kept here; empty: none
+  bool fixedTeam = false;   // always step on every thread (no switch to one on a busy machine)
   bool savings = false;     // time what skipping unneeded work saves instead (bench_savings.h)
 };
 

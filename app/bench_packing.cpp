@@ -48,12 +48,13 @@ Packing buildPacking(int n, double radius, const std::string& variant, const std
 }
 
 
-Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::ExtraWork& extra) {
+Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::ExtraWork& extra, bool fixedTeam) {
   SceneConfig c = pk.config;
   c.threads = threads;
   c.extraWork = extra;
   Simulation sim(c);
   sim.loadState(pk.state);
+  sim.setAdaptiveThreads(!fixedTeam);
   sim.step(200);  // warm caches and the thread pool
   const int64_t r0 = sim.rebuildCount();
   sim.setStageTiming(true);
@@ -66,7 +67,7 @@ Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::E
   for (const ContactRecord& r : sim.contacts()) contacts += r.kind == ContactKind::Pair;
   return {threads, s, n * steps / s, sim.rebuildCount() - r0,
           static_cast<double>(sim.neighborEntries()) / n, static_cast<double>(contacts) / n, stages,
-          sim.memoryBytes()};
+          sim.memoryBytes(), sim.activeThreads()};
 }
 
 }  // namespace silodem::app

@@ -22,6 +22,7 @@ struct Timing {
   double contactsPerParticle;
   StageTimings stages;   // wall time per stage over the timed steps (thread 0's view)
   size_t engineBytes;    // what the engine holds for the scene
+  int activeThreads;     // the team the engine ended on
 };
 
 // The scene of a bench variant: "paper" (the paper's friction) or "frictionless".
@@ -33,6 +34,7 @@ Packing buildPacking(int n, double radius, const std::string& variant, const std
 
 // `steps` steps from the packing on `threads` threads, after 200 warm-up steps, doing `extra`
 // work besides what the scene needs.
-Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::ExtraWork& extra = {});
+Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::ExtraWork& extra = {},
+                 bool fixedTeam = false);
 
 }  // namespace silodem::app

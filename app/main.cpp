@@ -77,6 +77,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "frictionless"}));
   b->add_option("--write-lammps", bench.lammpsData, "write the small packing as a LAMMPS data file");
   b->add_flag("--json", bench.json, "print JSON");
+  b->add_flag("--fixed-team", bench.fixedTeam,
+              "always step on all --threads (by default the engine runs on one thread while that is faster)");
   b->add_flag("--savings", bench.savings,
               "time what is saved by skipping work a scene does not need (friction, rotation, base pairs, "
               "measurements)");

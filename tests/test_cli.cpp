@@ -338,8 +338,9 @@ TEST(CliResume, FolderWithoutCheckpointIsRefused) {
 TEST(CliResume, DamagedCheckpointIsRefusedAndTheIntactOneResumes) {
   const fs::path dir = tempDir("resume-damaged");
   const fs::path out = dir / "out";
-  // A run that dies right after its second checkpoint of the pour (particles and all).
-  Outcome o = cli(runArgs(out, 0.05), dir / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=pour:2"});
+  // A run that dies right after its second checkpoint of the pour (particles and all); the
+  // checkpoints come often enough that even a fast engine writes two during the short pour.
+  Outcome o = cli(runArgs(out, 0.01), dir / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=pour:2"});
   ASSERT_EQ(o.code, 137) << o.err;
   const fs::path cp = out / kCheckpointFileName;
   ASSERT_EQ(phaseOf(cp), "pour");
@@ -441,7 +442,7 @@ TEST(CliResume, InterruptedRunsEndExactlyAsTheUninterruptedOne) {
   for (const char* when : {"settle", "move", "relax"}) {
     SCOPED_TRACE(std::string("SIGKILL during ") + when);
     const fs::path out = fresh(std::string("kill-") + when);
-    Process p(runArgs(out, 0.05), {}, out.parent_path() / "log");
+    Process p(runArgs(out, 0.01), {}, out.parent_path() / "log");
     while (p.running() && phaseOf(out / kCheckpointFileName) != when)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ASSERT_TRUE(p.running()) << "the run ended before it could be killed";

@@ -81,7 +81,9 @@ TEST(StressAtRest, FrictionlessWallGivesWeightPerAreaAtTheBase) {
   const Height h = pileHeight(v);
   // In a silo this narrow (28 grains a layer) the virial stress of one slab scatters from one
   // packing to another: +-10 % for 1 d slabs next to the layered rough base, +-3 % for 3 d
-  // slabs, ~1 % for 6 d (measured over two seeds). The slab starts 1 d above the base top,
+  // slabs. For the 6 d slab below, seeds 1 to 6 gave 0.966, 1.028, 0.988, 0.997, 0.989 and
+  // 0.989 (and an engine that sums the same forces in another order, 1.037 for this seed):
+  // a scatter of about 2 %, so the bound is 5 %, and the mean over seeds is within 1 %. The slab starts 1 d above the base top,
   // clear of the base grains, whose halves of the contact virial belong to no slab.
   StressProfileOptions o;
   o.slabThickness = 6;
@@ -92,7 +94,7 @@ TEST(StressAtRest, FrictionlessWallGivesWeightPerAreaAtTheBase) {
   double above = 0;
   for (size_t i = 0; i < sim.particles().size(); ++i)
     if (!sim.particles().immobile[i] && sim.particles().pos[i].z > sp.z[0]) above += sim.particles().mass[i];
-  EXPECT_NEAR(sp.sigmaZZ[0] / (above / (M_PI * 9.0)), 1.0, 0.02);
+  EXPECT_NEAR(sp.sigmaZZ[0] / (above / (M_PI * 9.0)), 1.0, 0.05);
   EXPECT_NEAR(apparentMass(v).value, 1.0, 0.02);
 }
 

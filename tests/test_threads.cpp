@@ -45,3 +45,58 @@ TEST(Threads, SwitchingThreadCountMidRunChangesNothing) {
   ASSERT_TRUE(b.step(3000));
   EXPECT_TRUE(sameBits(a.particles().pos, b.particles().pos));
 }
+
+namespace {
+
+// FNV-1a over the bits of the trajectory's end state.
+uint64_t stateHash(const Simulation& sim) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const std::vector<Vec3>& v) {
+    const auto* b = reinterpret_cast<const unsigned char*>(v.data());
+    for (size_t k = 0; k < v.size() * sizeof(Vec3); ++k) { h ^= b[k]; h *= 1099511628211ull; }
+  };
+  mix(sim.particles().pos);
+  mix(sim.particles().vel);
+  mix(sim.particles().omega);
+  return h;
+}
+
+}  // namespace
+
+// The force blocks are the same for every thread count, so one to four threads (more threads
+// than this machine has cores included) sum every force in the same order.
+TEST(Threads, OneToFourThreadsAreBitIdentical) {
+  std::vector<Simulation> runs;
+  for (int t = 1; t <= 4; ++t) {
+    runs.push_back(pour(t));
+    runs.back().setAdaptiveThreads(false);  // really on t threads
+    ASSERT_TRUE(runs.back().step(8000));
+  }
+  for (int t = 2; t <= 4; ++t) {
+    SCOPED_TRACE(t);
+    EXPECT_TRUE(sameBits(runs[0].particles().pos, runs[t - 1].particles().pos));
+    EXPECT_TRUE(sameBits(runs[0].particles().vel, runs[t - 1].particles().vel));
+    EXPECT_TRUE(sameBits(runs[0].particles().omega, runs[t - 1].particles().omega));
+  }
+}
+
+// A short pour (falling, colliding, list builds, a reordering) against the hash this code gave
+// when it was written. A change in the engine that changes any bit of a trajectory shows here;
+// if the change is meant, the new hash is recorded with the reason in the commit. Hashes hold
+// for one instruction set (engineIsa()): other builds skip.
+TEST(Threads, ShortTrajectoryMatchesTheStoredHash) {
+  const std::string isa = engineIsa();
+  const std::vector<std::pair<std::string, uint64_t>> stored = {
+      {"avx512 fma", 0x697a00656ac3c07cull},  // -march=native on the 2-core AMD EPYC VM
+  };
+  Simulation sim = pour(2);
+  ASSERT_TRUE(sim.step(6000));
+  const uint64_t h = stateHash(sim);
+  for (const auto& [which, hash] : stored)
+    if (which == isa) {
+      EXPECT_EQ(h, hash) << std::hex << "trajectory hash 0x" << h << " for " << isa;
+      return;
+    }
+  GTEST_SKIP() << "no stored trajectory hash for an engine built with '" << isa << "' (this build gives 0x"
+               << std::hex << h << ")";
+}

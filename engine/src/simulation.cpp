@@ -15,6 +15,7 @@
 #include "neighbor_list.h"
 #include "spatial_order.h"
 #include "stage_clock.h"
+#include "team_chooser.h"
 
 namespace silodem {
 
@@ -25,6 +26,26 @@ std::string NumericalError::message() const {
   s << " = " << value;
   if (limit > 0) s << " (limit " << limit << ")";
   return s.str();
+}
+
+const char* engineIsa() {
+  // Fused multiply-adds change the last bits of almost every force; the vector width does not
+  // (no sum is vectorised across contacts), but is reported for the record.
+  return ""
+#if defined(__AVX512F__)
+         "avx512 "
+#elif defined(__AVX2__)
+         "avx2 "
+#elif defined(__x86_64__)
+         "x86-64 "
+#else
+         "other "
+#endif
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
+         "fma";
+#else
+         "no-fma";
+#endif
 }
 
 // Wall flags of a candidate grain: which walls it may touch before the next list build.
@@ -77,7 +98,9 @@ struct Simulation::Impl {
   double maxDisplacement2() const;
   void reorderParticles();
   void findWallCandidates();
-  int team() const { return std::min(cfg.threads, ForceBlocks::kBlocks); }
+  TeamChooser teams;
+  int team = 1;  // threads of the chunk being run (see TeamChooser)
+  bool adaptiveTeam = true;
   template <NormalLaw L, bool PF, bool WF, bool RotAlways, bool U>
   static RunResult runSteps(Impl& s, int64_t maxSteps, bool startAtForces);
   template <NormalLaw L, bool PF, bool WF, bool Update>
@@ -302,7 +325,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   constexpr bool Rot = PF || WF || RotAlways;  // without friction no torque can arise
   constexpr int kPad = 8;
   ParticleArrays& p = s.p;
-  const int T = s.team();
+  const int T = std::min(s.team, ForceBlocks::kBlocks);
   const int nMob = s.nMobile;
   const double dt = s.cfg.dt, half = 0.5 * dt;
   const double halfSkin2 = 0.25 * s.cfg.skin * s.cfg.skin;
@@ -553,6 +576,7 @@ Simulation::Simulation(const SceneConfig& config) : impl_(std::make_unique<Impl>
   if (config.threads < 1) throw std::invalid_argument("SceneConfig.threads must be >= 1");
   impl_->cfg = config;
   impl_->threadMax.assign(8 * config.threads, 0.0);
+  impl_->teams.reset(config.threads, true);
   impl_->configure();
 }
 Simulation::~Simulation() = default;
@@ -603,8 +627,12 @@ bool Simulation::step(int64_t n, NumericalError* error) {
     const int64_t chunk = std::min(n - k, kCheckEvery - s.steps % kCheckEvery);
     int64_t done = 0;
     bool atForces = false;
+    s.team = s.teams.next(chunk);
+    double stepping = 0;
     while (done < chunk) {
+      const auto t0 = std::chrono::steady_clock::now();
       const Impl::RunResult r = s.runFn(s, chunk - done, atForces);
+      stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       done += r.completed;
       atForces = r.needRebuild;
       if (r.needRebuild) {
@@ -615,6 +643,7 @@ bool Simulation::step(int64_t n, NumericalError* error) {
         ++s.times.rebuilds;
       }
     }
+    s.teams.record(s.team, chunk, stepping);
     k += chunk;
     if (s.timing) s.times.steps += chunk;
     if (s.steps % kCheckEvery == 0 || k == n) {
@@ -639,7 +668,13 @@ void Simulation::setThreads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   impl_->cfg.threads = threads;
   impl_->threadMax.assign(8 * threads, 0.0);
+  impl_->teams.reset(threads, impl_->adaptiveTeam);
 }
+void Simulation::setAdaptiveThreads(bool on) {
+  impl_->adaptiveTeam = on;
+  impl_->teams.reset(impl_->cfg.threads, on);
+}
+int Simulation::activeThreads() const { return impl_->teams.active(); }
 void Simulation::setStageTiming(bool on) {
   impl_->timing = on;
   impl_->times = {};

@@ -21,7 +21,7 @@ struct SceneConfig {
   Vec3 gravity{0, 0, -1};      // g along -z
   ContactParams contact;
   double skin = 0.3;           // Verlet skin, d
-  int threads = 1;             // OpenMP threads used by step()
+  int threads = 1;             // OpenMP threads step() may use (see Simulation::setThreads)
   bool forceRebuildEveryStep = false;  // testing aid: rebuild the list every step
   // Benchmark aids (`silodem bench --savings`): do work this scene does not need, to measure
   // what skipping it saves. The trajectory is the same either way (test_engine checks it).
@@ -94,6 +94,10 @@ struct NumericalError {
   std::string message() const;
 };
 
+// The instruction-set features the engine was compiled with (e.g. "avx512 fma"): floating
+// point results, and with them bit-identity, hold between builds of the same features only.
+const char* engineIsa();
+
 class Simulation {
  public:
   explicit Simulation(const SceneConfig& config);
@@ -126,7 +130,12 @@ class Simulation {
 
   void setMaxOverlapAllowed(double d);
   void setMaxSpeedAllowed(double v);
+  // At most `threads` OpenMP threads step the scene. By default the engine times its steps and
+  // runs on one thread while that is clearly faster (a busy machine); the result is the same
+  // bit for bit on any number of threads. setAdaptiveThreads(false) always uses them all.
   void setThreads(int threads);
+  void setAdaptiveThreads(bool on);
+  int activeThreads() const;  // the team the steps run on now
 
   // Bench aids: per-stage wall times (off by default; switching on resets them), and the
   // bytes the engine holds for this scene.

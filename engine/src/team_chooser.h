@@ -1,0 +1,63 @@
+#pragma once
+// How many of the allowed threads step the scene. Two threads in lock-step (two barriers a
+// step) lose badly when another process holds a core: a thread that is descheduled stalls
+// the other at every barrier. Since any thread count gives bit-identical results, the team can
+// change at any time, so it is chosen by measurement: the step keeps timing its chunks, now
+// and then times one chunk on the other team size (all allowed threads, or one), and switches
+// when that is clearly faster. Probes that lose come ever more rarely (at most one chunk in
+// kMaxProbeEvery: under 1 % of the steps), a probe that wins resets the interval.
+#include <algorithm>
+#include <cstdint>
+
+namespace silodem {
+
+class TeamChooser {
+ public:
+  static constexpr int kMinProbeEvery = 16, kMaxProbeEvery = 256;  // chunks (of up to 200 steps)
+  static constexpr int64_t kMinChunk = 50;   // steps; shorter chunks time too noisily
+  static constexpr double kSwitchBelow = 0.9;  // the other team must take < 90 % of the time
+
+  void reset(int allowed, bool adaptive) {
+    allowed_ = std::max(1, allowed);
+    adaptive_ = adaptive;
+    active_ = allowed_;
+    perStep_ = 0;
+    sinceProbe_ = 0;
+    probeEvery_ = kMinProbeEvery;
+    probing_ = false;
+  }
+  // The team for the next chunk of `steps` steps.
+  int next(int64_t steps) {
+    probing_ = adaptive_ && allowed_ > 1 && steps >= kMinChunk && perStep_ > 0 && sinceProbe_ >= probeEvery_;
+    return probing_ ? other() : active_;
+  }
+  // The chunk just run on `team` threads took `seconds` for `steps` steps.
+  void record(int team, int64_t steps, double seconds) {
+    if (steps < kMinChunk) return;
+    const double perStep = seconds / static_cast<double>(steps);
+    if (probing_ && team != active_) {
+      probing_ = false;
+      sinceProbe_ = 0;
+      if (perStep < kSwitchBelow * perStep_) {
+        active_ = team;
+        perStep_ = perStep;
+        probeEvery_ = kMinProbeEvery;
+      } else {
+        probeEvery_ = std::min(2 * probeEvery_, kMaxProbeEvery);
+      }
+      return;
+    }
+    perStep_ = perStep_ == 0 ? perStep : 0.7 * perStep_ + 0.3 * perStep;
+    ++sinceProbe_;
+  }
+  int active() const { return active_; }
+
+ private:
+  int other() const { return active_ == allowed_ ? 1 : allowed_; }
+  int allowed_ = 1, active_ = 1;
+  bool adaptive_ = true, probing_ = false;
+  double perStep_ = 0;  // seconds a step on the active team, smoothed
+  int sinceProbe_ = 0, probeEvery_ = kMinProbeEvery;
+};
+
+}  // namespace silodem

@@ -1,0 +1,62 @@
+// The choice of team size from chunk timings (engine/src/team_chooser.h), on made-up timings.
+#include <gtest/gtest.h>
+
+#include "team_chooser.h"
+
+using silodem::TeamChooser;
+
+namespace {
+
+// Runs `chunks` chunks of 200 steps, each taking `perStep(team)` seconds a step; returns the
+// fraction of chunks run on one thread.
+template <class Cost>
+double runChunks(TeamChooser& c, int chunks, Cost perStep) {
+  int onOne = 0;
+  for (int k = 0; k < chunks; ++k) {
+    const int team = c.next(200);
+    onOne += team == 1;
+    c.record(team, 200, 200 * perStep(team));
+  }
+  return static_cast<double>(onOne) / chunks;
+}
+
+}  // namespace
+
+TEST(TeamChooser, IdleMachineKeepsAllThreadsAndProbesRarely) {
+  TeamChooser c;
+  c.reset(2, true);
+  const double onOne = runChunks(c, 5000, [](int team) { return team == 2 ? 1.0 : 1.8; });
+  EXPECT_EQ(c.active(), 2);
+  EXPECT_LT(onOne, 0.01);  // probes back off to one chunk in 256
+}
+
+TEST(TeamChooser, BusyMachineMovesToOneThreadAndBack) {
+  TeamChooser c;
+  c.reset(2, true);
+  runChunks(c, 100, [](int team) { return team == 2 ? 6.0 : 1.0; });  // another process on a core
+  EXPECT_EQ(c.active(), 1);
+  const double onOne = runChunks(c, 5000, [](int team) { return team == 2 ? 6.0 : 1.0; });
+  EXPECT_GT(onOne, 0.99);
+  runChunks(c, 600, [](int team) { return team == 2 ? 0.55 : 1.0; });  // the other process ended
+  EXPECT_EQ(c.active(), 2);
+}
+
+TEST(TeamChooser, SmallGainsOrShortChunksDoNotSwitch) {
+  TeamChooser c;
+  c.reset(2, true);
+  runChunks(c, 2000, [](int team) { return team == 2 ? 1.0 : 0.95; });  // within the 10 % margin
+  EXPECT_EQ(c.active(), 2);
+  for (int k = 0; k < 1000; ++k) {
+    const int team = c.next(10);
+    EXPECT_EQ(team, 2);  // no probes on chunks too short to time
+    c.record(team, 10, 10 * (team == 2 ? 6.0 : 1.0));
+  }
+  EXPECT_EQ(c.active(), 2);
+}
+
+TEST(TeamChooser, FixedTeamNeverSwitches) {
+  TeamChooser c;
+  c.reset(3, false);
+  runChunks(c, 1000, [](int team) { return team == 3 ? 6.0 : 1.0; });
+  EXPECT_EQ(c.active(), 3);
+}
