@@ -82,8 +82,9 @@ TEST(StressAtRest, FrictionlessWallGivesWeightPerAreaAtTheBase) {
   // In a silo this narrow (28 grains a layer) the virial stress of one slab scatters from one
   // packing to another: +-10 % for 1 d slabs next to the layered rough base, +-3 % for 3 d
   // slabs. For the 6 d slab below, seeds 1 to 6 gave 0.966, 1.028, 0.988, 0.997, 0.989 and
-  // 0.989 (and an engine that sums the same forces in another order, 1.037 for this seed):
-  // a scatter of about 2 %, so the bound is 5 %, and the mean over seeds is within 1 %. The slab starts 1 d above the base top,
+  // 0.989 with the engine of 2026-11, and 1.010, 1.005, 1.003, 1.037, 0.997 and 0.978 with
+  // the one that sums the same forces in spatial order (this test uses seed 4): a scatter of
+  // about 2 % from packing to packing, so the bound is 5 %; the means are within 1 % of 1. The slab starts 1 d above the base top,
   // clear of the base grains, whose halves of the contact virial belong to no slab.
   StressProfileOptions o;
   o.slabThickness = 6;
