@@ -1,5 +1,5 @@
 // The config parser on arbitrary text: as the content of a --config file (parsed, layered onto
-// a preset, read strictly, range-checked) and as --set assignments, one per line. Anything but
+// a preset, read strictly, range-checked, resource-bounded) and as --set assignments, one per line. Anything but
 // a ConfigError (or the JSON parser's own rejection) escaping is a bug, as is any sanitizer
 // report.
 #include <cstddef>
@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/strict_json.h"
 
 using namespace silodem::studies;
 using nlohmann::json;
@@ -32,7 +33,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   static const json preset = toJson(presetConfig("upward-sweep", "tiny"));
 
-  const json file = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  // As loadConfigFile parses a --config file: duplicate keys and deep nesting refused.
+  json file = json::value_t::discarded;
+  try {
+    file = parseStrictJson(text);
+  } catch (const json::exception&) {
+  } catch (const JsonStructureError&) {
+  }
   if (!file.is_discarded()) {
     check(file);
     if (file.is_object()) {

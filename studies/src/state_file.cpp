@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "silodem/studies/atomic_file.h"
+#include "silodem/studies/strict_json.h"
 
 namespace silodem::studies {
 
@@ -102,9 +103,11 @@ EngineState decodeState(const std::string& bytes, nlohmann::json& header, const 
   const uint64_t hn = r.pod<uint64_t>("header length");
   r.need(hn, "header");
   try {
-    header = nlohmann::json::parse(bytes.substr(r.pos, hn));
+    header = parseStrictJson(bytes.substr(r.pos, hn));
   } catch (const nlohmann::json::exception& e) {
     r.fail(std::string("header is not JSON: ") + e.what());
+  } catch (const JsonStructureError& e) {
+    r.fail(std::string("header is not a silodem header: ") + e.what());
   }
   r.pos += hn;
   EngineState s;
