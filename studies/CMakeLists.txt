@@ -12,6 +12,8 @@ add_library(silodem_studies
   src/study.cpp
   src/scene_checks.cpp
   src/tradeoff.cpp
+  src/strict_json.cpp
+  src/config_bounds.cpp
 )
 foreach(f config_io presets)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${f}.cpp)

@@ -440,7 +440,9 @@ TEST(ConfigValidate, MoveTimeReplacesMoveDistance) {
   StudyConfig c = presetConfig("upward-sweep", "quick");
   c.sweep.move_distance = 0;
   EXPECT_THROW(validate(c), ConfigError);
-  c.sweep.move_time = 10;
+  c.sweep.move_time = 10;  // the fastest wall (0.1 d/tau) moves 1 d: the snapshots at 1 and 1.6 d are never taken
+  EXPECT_THROW(validate(c), ConfigError);
+  c.sweep.move_time = 20;
   EXPECT_NO_THROW(validate(c));
 }
 

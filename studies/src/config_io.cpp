@@ -3,10 +3,15 @@
 // different study from the one the user asked for, possibly for hours.
 #include "silodem/studies/config_io.h"
 
+#include "config_text.h"
+#include "silodem/studies/config_bounds.h"
+#include "silodem/studies/strict_json.h"
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -17,42 +22,23 @@ using nlohmann::json;
 
 namespace {
 
+using detail::limitDown;
+using detail::num;
+using detail::valueText;
+
 constexpr double kPi = 3.14159265358979323846;
+// Integer ranges, named once: the reader words a value beyond int with them.
+constexpr int kMaxGrains = 10000000, kMaxZetaBins = 1000, kMaxReplicas = 100, kMaxThreads = 256;
+// Stiffnesses beyond this need dt below 1e-6 tau (k_n = 2e5 runs at 1e-4): no run could
+// finish, and near 1e308 omega_0 overflows to infinity and the dt limit to 0.
+constexpr double kMaxStiffness = 1e12;
+// A config is a few kB; a file of many MB is not one (and would be read whole).
+constexpr uintmax_t kMaxConfigBytes = 16u << 20;
 
 // Long values (a whole object under a misspelt key) would drown the message.
 std::string valueText(const json& v) {
   std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return s.size() <= 120 ? s : s.substr(0, 117) + "...";
-}
-
-// A checked number: JSON text as the user would have typed it ("1", not dump()'s "1.0").
-// JSON has no NaN or infinity (dump() would print null), but a config built in code can.
-std::string valueText(double v) {
-  if (std::isnan(v)) return "NaN";
-  if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
-  if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  return json(v).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-std::string num(double v) {
-  if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15) {
-    return std::to_string(static_cast<long long>(v));
-  }
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
-// A computed upper limit, shown to 3 significant digits and rounded down, so that the
-// number printed in the message is itself accepted when copied into the config.
-std::string limitDown(double v) {
-  if (!(v > 0) || !std::isfinite(v)) return num(v);
-  const double scale = std::pow(10.0, std::floor(std::log10(v)) - 2);
-  std::ostringstream s;
-  s.precision(3);
-  s << std::floor(v / scale) * scale;
-  return s.str();
 }
 
 std::string join(std::vector<std::string> names) {
@@ -85,12 +71,14 @@ class Reader {
     }
   }
 
-  void integer(const char* key, int& out) {
+  // lo and hi only word the message for a value that does not fit an int: the range check
+  // in validate() is what refuses values between them.
+  void integer(const char* key, int& out, int lo = INT_MIN, int hi = INT_MAX) {
     if (const json* v = find(key)) {
       int64_t i = 0;
       if (!asInt64(*v, i)) fail(key, *v, "an integer");
       if (i < INT_MIN || i > INT_MAX) {
-        fail(key, *v, "an integer between " + num(INT_MIN) + " and " + num(INT_MAX));
+        fail(key, *v, "an integer between " + num(lo) + " and " + num(hi));
       }
       out = static_cast<int>(i);
     }
@@ -268,8 +256,8 @@ void intWithin(const std::string& field, long long v, long long lo, long long hi
 // stiffness and the damping; it is at most max(1, sqrt(max_overlap/d_ref)) before a run stops.
 void validateModel(const ModelConfig& m) {
   const ContactParams& c = m.contact;
-  greater("model.kn", c.kn, 0);
-  atLeast("model.kt", c.kt, 0);
+  within("model.kn", c.kn, 0, kMaxStiffness, true);
+  within("model.kt", c.kt, 0, kMaxStiffness, false);
   // Overdamping needs the least damping where omega_0 is smallest: m_eff = 1.
   const double omega0Wall = std::sqrt(c.kn);
   atLeast("model.gamma_n", c.gamma_n, 0);
@@ -296,6 +284,16 @@ void validateModel(const ModelConfig& m) {
          "velocity Verlet is unstable above dt = 2/omega_0 = " + limitDown(dtStable) +
              " tau (omega_0 = sqrt(k_n/m_eff), m_eff = 1/2)");
   }
+  // The tangential spring oscillates too: a solid sphere's contact point moves against k_t
+  // with mass 2/7 m_eff (translation and rotation together), so omega_t = sqrt(3.5 k_t/m_eff).
+  // The paper's k_t = 2/7 k_n gives omega_t = omega_0. A stiffer k_t once ran to exit 0 with a
+  // wrong kappa. With Hertz k_t carries the same sqrt(delta/d_ref) factor as k_n.
+  const double omegaT = std::sqrt(fMax * 3.5 * c.kt / 0.5);
+  if (omegaT > 0 && !(m.dt <= 2 / omegaT)) {
+    fail("model.kt", c.kt, ">= 0 and <= " + limitDown(4 / (m.dt * m.dt) * 0.5 / (3.5 * fMax)) + " at model.dt = " + num(m.dt),
+         "the tangential spring is unstable above dt = 2/omega_t = " + limitDown(2 / omegaT) +
+             " tau (omega_t = sqrt(3.5 k_t/m_eff), m_eff = 1/2); lower model.kt or model.dt");
+  }
   // A contact must last at least 10 steps to resolve the bounce; t_c is shortest where
   // omega = sqrt(omega_0^2 - gamma^2/4) is largest. Overdamped cases never bounce: skipped.
   double tc = std::numeric_limits<double>::infinity();
@@ -312,7 +310,7 @@ void validateModel(const ModelConfig& m) {
 }
 
 void validatePacking(const PackingConfig& p) {
-  intWithin("packing.n", p.n, 1, 10000000);
+  intWithin("packing.n", p.n, 1, kMaxGrains);
   atLeast("packing.radius", p.radius, 3);  // below a few d the pile is no longer a bulk
   atLeast("packing.base_height", p.base_height, 1);
   greater("packing.pour_rate", p.pour_rate, 0);
@@ -326,7 +324,7 @@ void validatePacking(const PackingConfig& p) {
 void validateMeasure(const MeasureConfig& m) {
   greater("measure.slab_thickness", m.slab_thickness, 0);
   greater("measure.series_interval", m.series_interval, 0);
-  intWithin("measure.zeta_bins", m.zeta_bins, 2, 1000);
+  intWithin("measure.zeta_bins", m.zeta_bins, 2, kMaxZetaBins);
   atLeast("measure.dz_min_z", m.dz_min_z, 0);
   atLeast("measure.dz_top_exclude", m.dz_top_exclude, 0);
   greater("measure.dz_bin", m.dz_bin, 0);
@@ -366,7 +364,7 @@ void validateSweep(const SweepConfig& s, const std::string& study) {
 // The grid may go past the 10-steps-per-contact rule (that is what it measures) but not past
 // the stability limit, where a run only explodes.
 void validateTradeoff(const TradeoffConfig& t, const ModelConfig& m) {
-  intWithin("tradeoff.n", t.n, 1, 10000000);
+  intWithin("tradeoff.n", t.n, 1, kMaxGrains);
   atLeast("tradeoff.radius", t.radius, 3);
   within("tradeoff.wall_speed", t.wall_speed, 0, 10, true);
   greater("tradeoff.move_distance", t.move_distance, 0);
@@ -392,7 +390,7 @@ void validateTradeoff(const TradeoffConfig& t, const ModelConfig& m) {
   each("tradeoff.settle_thresholds", t.settle_thresholds,
        [&](const std::string& f, double v) { greater(f, v, 0); });
   each("tradeoff.sizes", t.sizes, [&](const std::string& f, int v) {
-    intWithin(f, v, 1, 10000000);
+    intWithin(f, v, 1, kMaxGrains);
     // R scales as N^(1/3) at a fixed aspect: it must stay a bulk (packing.radius >= 3 d).
     const double r = t.radius * std::cbrt(static_cast<double>(v) / t.n);
     if (r < 3)
@@ -400,8 +398,8 @@ void validateTradeoff(const TradeoffConfig& t, const ModelConfig& m) {
                         "R = tradeoff.radius (N/tradeoff.n)^(1/3) = " + num(r) + " d is below 3 d");
   });
   each("tradeoff.speeds", t.speeds, [&](const std::string& f, double v) { within(f, v, 0, 10, true); });
-  intWithin("tradeoff.replicas", t.replicas, 1, 100);
-  intWithin("tradeoff.noise_replicas", t.noise_replicas, 0, 100);
+  intWithin("tradeoff.replicas", t.replicas, 1, kMaxReplicas);
+  intWithin("tradeoff.noise_replicas", t.noise_replicas, 0, kMaxReplicas);
   each("tradeoff.tolerances", t.tolerances, [&](const std::string& f, double v) { within(f, v, 0, 1, true); });
 }
 
@@ -509,7 +507,7 @@ StudyConfig fromJson(const json& j) {
   Reader r(j, "");
   r.text("study", c.study);
   r.text("preset", c.preset);
-  r.integer("threads", c.threads);
+  r.integer("threads", c.threads, 1, kMaxThreads);
   r.number("checkpoint_interval", c.checkpoint_interval);
   r.number("progress_interval", c.progress_interval);
   r.object("model", [&](Reader& m) {
@@ -528,7 +526,7 @@ StudyConfig fromJson(const json& j) {
   });
   r.object("packing", [&](Reader& p) {
     PackingConfig& k = c.packing;
-    p.integer("n", k.n);
+    p.integer("n", k.n, 1, kMaxGrains);
     p.number("radius", k.radius);
     p.number("base_height", k.base_height);
     p.unsignedInteger("seed", k.seed);
@@ -543,7 +541,7 @@ StudyConfig fromJson(const json& j) {
     MeasureConfig& k = c.measure;
     m.number("slab_thickness", k.slab_thickness);
     m.number("series_interval", k.series_interval);
-    m.integer("zeta_bins", k.zeta_bins);
+    m.integer("zeta_bins", k.zeta_bins, 2, kMaxZetaBins);
     m.number("dz_min_z", k.dz_min_z);
     m.number("dz_top_exclude", k.dz_top_exclude);
     m.number("dz_bin", k.dz_bin);
@@ -567,7 +565,7 @@ StudyConfig fromJson(const json& j) {
                         "study " + json(c.study).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                             " has no tradeoff grid");
     TradeoffConfig& k = c.tradeoff;
-    t.integer("n", k.n);
+    t.integer("n", k.n, 1, kMaxGrains);
     t.number("radius", k.radius);
     t.number("wall_speed", k.wall_speed);
     t.number("move_distance", k.move_distance);
@@ -579,8 +577,8 @@ StudyConfig fromJson(const json& j) {
     t.numbers("settle_thresholds", k.settle_thresholds);
     t.integers("sizes", k.sizes);
     t.numbers("speeds", k.speeds);
-    t.integer("replicas", k.replicas);
-    t.integer("noise_replicas", k.noise_replicas);
+    t.integer("replicas", k.replicas, 1, kMaxReplicas);
+    t.integer("noise_replicas", k.noise_replicas, 0, kMaxReplicas);
     t.boolean("seed_replica", k.seed_replica);
     t.numbers("tolerances", k.tolerances);
   });
@@ -607,7 +605,7 @@ void validate(const StudyConfig& c) {
     throw ConfigError("preset", json(c.preset).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "one of " + join(names),
                       "unknown preset of " + c.study);
   }
-  intWithin("threads", c.threads, 1, 256);
+  intWithin("threads", c.threads, 1, kMaxThreads);
   greater("checkpoint_interval", c.checkpoint_interval, 0);
   greater("progress_interval", c.progress_interval, 0);
   validateModel(c.model);
@@ -615,6 +613,7 @@ void validate(const StudyConfig& c) {
   validateMeasure(c.measure);
   if (c.study == "tradeoff") validateTradeoff(c.tradeoff, c.model);
   else validateSweep(c.sweep, c.study);
+  validateResources(c);
 }
 
 // ---- Layering --------------------------------------------------------------------------------
@@ -629,17 +628,36 @@ void mergeInto(json& base, const json& overlay) {
 
 json loadConfigFile(const std::string& path) {
   const std::string allowed = "a readable file holding a JSON object";
-  std::ifstream in(path);
-  if (!in) throw ConfigError("--config", json(path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), allowed, "cannot open the file");
+  const std::string shown = json(path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  // A directory opens as a stream and then throws std::ios_failure on reading; a FIFO or a
+  // device would block or never end: only a regular file of sane size is read.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw ConfigError("--config", shown, allowed, "cannot open the file: " + (ec ? ec.message() : "no such file"));
+  if (!std::filesystem::is_regular_file(status))
+    throw ConfigError("--config", shown, allowed,
+                      std::filesystem::is_directory(status) ? "it is a directory" : "it is not a regular file");
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size > kMaxConfigBytes)
+    throw ConfigError("--config", shown, "a JSON file of at most " + std::to_string(kMaxConfigBytes >> 20) + " MiB",
+                      ec ? ec.message() : "it holds " + std::to_string(size) + " bytes");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("--config", shown, allowed, "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw ConfigError("--config", shown, allowed, "cannot read the file");
   json j;
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw ConfigError("--config", json(path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), allowed, e.what());
+    j = parseStrictJson(text.str());
+  } catch (const json::exception& e) {
+    throw ConfigError("--config", shown, allowed, e.what());
+  } catch (const JsonStructureError& e) {
+    throw ConfigError("--config", shown, "a JSON object without duplicate keys, nested at most " +
+                      std::to_string(kMaxJsonDepth) + " deep", e.what());
   }
   if (!j.is_object()) {
-    throw ConfigError("--config", json(path).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), allowed,
-                      std::string("the file holds a JSON ") + j.type_name());
+    throw ConfigError("--config", shown, allowed, std::string("the file holds a JSON ") + j.type_name());
   }
   return j;
 }
@@ -659,8 +677,16 @@ void applySet(json& cfg, const std::string& assignment) {
   const std::string path = trim(assignment.substr(0, eq));
   const std::string text = trim(assignment.substr(eq + 1));
   if (path.empty()) throw ConfigError("--set", json(assignment).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), form, "empty key");
-  json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = text;  // not JSON: a bare word such as hertz
+  json value;
+  try {
+    value = parseStrictJson(text);
+  } catch (const json::exception&) {
+    value = text;  // not JSON: a bare word such as hertz
+  } catch (const JsonStructureError& e) {
+    throw ConfigError("--set", json(assignment).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                      "a value without duplicate keys, nested at most " + std::to_string(kMaxJsonDepth) + " deep",
+                      e.what());
+  }
 
   // The schema is the shape of a full config; the defaults are only there to give it keys.
   // (as the tradeoff study's, the only one with every section).

@@ -171,10 +171,20 @@ PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkp
     checkKineticEnergy(sim, energyLimit, phase);
   };
 
+  // The pour should take n/rate; twice that and 50 tau more means grains can no longer be
+  // placed (a full insertion region), and without a limit such a pour would never end.
+  const double pourLimit = 2 * pc.n / rate + 50;
   if (stage == "pour") {
     for (;;) {
       if (batchLeft == 0) {
         if (inserted >= pc.n) break;
+        if (sim.time() > pourLimit) {
+          std::ostringstream m;
+          m << "the pour did not finish: " << inserted << " of packing.n = " << pc.n << " grains placed after "
+            << sim.time() << " tau (limit " << pourLimit << " tau: twice n / packing.pour_rate, plus 50 tau); "
+            << "the insertion region may be full: raise packing.insert_height or lower packing.pour_rate";
+          throw StudyError(m.str());
+        }
         owed += rate * batchTime;
         const int want = std::min(pc.n - inserted, static_cast<int>(owed));
         if (want > 0) {

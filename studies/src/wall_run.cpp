@@ -111,6 +111,10 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
                       Checkpointer* cp, const PhaseResume* resume) {
   const double dt = cfg.model.dt;
   const double moveTime = cfg.sweep.move_time > 0 ? cfg.sweep.move_time : cfg.sweep.move_distance / std::fabs(speed);
+  // validate() bounds the steps (config_bounds.h); a config built in code that skipped it must
+  // not have llround overflow into a one-step run reported as complete.
+  if (!(moveTime / dt <= 9e18)) throw StudyError("the wall movement of " + std::to_string(moveTime) +
+                                                 " tau does not fit a step count at dt = " + std::to_string(dt));
   const int64_t moveSteps = std::max<int64_t>(1, std::llround(moveTime / dt));
   // The run's first state: the packing with the wall program started. A resumed run re-makes
   // it for the start snapshot's particles and contacts.
