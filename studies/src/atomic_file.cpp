@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace silodem::studies {
@@ -40,6 +41,13 @@ void writeFileAtomic(const std::string& path, const std::string& bytes) {
 }
 
 std::string readFile(const std::string& path) {
+  // A directory would read as 0 bytes ("too short"), and opening a FIFO blocks until a writer
+  // comes: only a regular file is opened.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw std::runtime_error("cannot read " + path + ": it is a directory, not a file");
+  if (!S_ISREG(st.st_mode))
+    throw std::runtime_error("cannot read " + path + ": not a regular file (a FIFO, socket or device)");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
   std::ostringstream s;

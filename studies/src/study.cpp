@@ -8,7 +8,7 @@
 #include <memory>
 
 
-#include "folder_lock.h"
+#include "silodem/studies/folder_lock.h"
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/json_units.h"
 #include "silodem/studies/pour.h"
@@ -39,6 +39,8 @@ std::string hashHex(const std::string& s) {
 }
 
 }  // namespace
+
+std::string configHash(const nlohmann::json& cfgJson) { return hashHex(cfgJson.dump()); }
 
 std::string packingFile(const nlohmann::json& cfgJson, const std::string& cacheDir) {
   return cacheDir + "/packing-" + hashHex(packingKey(cfgJson).dump()) + ".state";

@@ -1,6 +1,6 @@
 #include "silodem/studies/tradeoff.h"
 
-#include "folder_lock.h"
+#include "silodem/studies/folder_lock.h"
 
 #include <algorithm>
 #include <chrono>

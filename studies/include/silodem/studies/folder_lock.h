@@ -26,6 +26,15 @@ class FolderLock {
         throw StateFileError(dir + ": another silodem process is running in this folder; wait for it or stop it first");
     }
   }
+  // Whether another process holds dir's lock now (false when dir cannot be opened).
+  static bool heldElsewhere(const std::string& dir) {
+    try {
+      FolderLock probe(dir);
+      return false;
+    } catch (const StateFileError&) {
+      return true;
+    }
+  }
   ~FolderLock() {
     if (fd_ >= 0) ::close(fd_);
   }

@@ -51,6 +51,8 @@ nlohmann::json resumeStudy(const CheckpointData& checkpoint, const StudyOptions&
 
 // The packing file for this config in `cacheDir`, named by a hash of what shapes the packing.
 std::string packingFile(const nlohmann::json& cfgJson, const std::string& cacheDir);
+// A short hash of a resolved config (toJson): what tells one run's files from another's.
+std::string configHash(const nlohmann::json& cfgJson);
 
 // Throws StateFileError if `path` exists and is damaged or made by another config; returns its
 // header, or null if there is no such file.
