@@ -8,14 +8,20 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <memory>
 
 #include <unistd.h>
 
+#include "bench.h"
+#include "output_checks.h"
 #include "progress_printer.h"
+#include "render_input.h"
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/checkpoint.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/folder_lock.h"
 #include "silodem/studies/state_file.h"
+#include "silodem/studies/strict_json.h"
 #include "silodem/studies/study.h"
 #include "silodem/studies/tradeoff.h"
 #ifdef SILODEM_HAVE_RENDER
@@ -43,22 +49,6 @@ std::string freshOutDir(const std::string& study) {
   std::string dir = base;
   for (int k = 2; fs::exists(dir); ++k) dir = base + "-" + std::to_string(k);
   return dir;
-}
-
-// Refuses an output folder that cannot be created or written, before anything is written.
-void checkWritable(const std::string& dir) {
-  fs::path p = fs::absolute(dir);
-  while (!p.empty() && !fs::exists(p)) p = p.parent_path();
-  if (p.empty() || !fs::is_directory(p) || ::access(p.c_str(), W_OK) != 0)
-    throw studies::ConfigError("--out", "\"" + dir + "\"", "a folder that can be created and written",
-                               std::string("cannot write in ") + p.string() + ": " + std::strerror(errno ? errno : EACCES));
-  if (fs::exists(dir) && fs::exists(fs::path(dir) / "result.json"))
-    throw studies::ConfigError("--out", "\"" + dir + "\"", "a folder without an earlier result.json",
-                               "it already holds a result; use `silodem resume` or another folder");
-  if (fs::exists(fs::path(dir) / studies::kCheckpointFileName))
-    throw studies::ConfigError("--out", "\"" + dir + "\"", "a folder without an interrupted run",
-                               std::string("it holds ") + studies::kCheckpointFileName +
-                                   "; continue it with `silodem resume " + dir + "` or use another folder");
 }
 
 studies::Provenance provenance() {
@@ -113,17 +103,16 @@ int finishStudy(const std::function<void(studies::StudyOptions&)>& run, studies:
 // A tradeoff keeps no checkpoint: its result.json, "complete": false, is where it continues.
 bool tradeoffInterrupted(const std::string& dir) {
   try {
-    const nlohmann::json r = nlohmann::json::parse(studies::readFile(dir + "/result.json"));
-    return r.value("study", "") == "tradeoff" && !r.value("complete", true);
+    const nlohmann::json r = studies::parseStrictJson(studies::readFile(dir + "/result.json"));
+    return r.is_object() && r.value("study", "") == "tradeoff" && !r.value("complete", true);
   } catch (const std::exception&) {
     return false;
   }
 }
 
 int resumeTradeoffCommand(const ResumeOptions& o) {
-  if (::access(o.dir.c_str(), W_OK) != 0) {
-    std::fprintf(stderr, "silodem: resume: %s: cannot write in the run folder: %s\n", o.dir.c_str(),
-                 std::strerror(errno));
+  if (const std::string why = probeWritable(o.dir); !why.empty()) {
+    std::fprintf(stderr, "silodem: resume: %s: %s\n", o.dir.c_str(), why.c_str());
     return kExitBadInput;
   }
   if (!o.quiet) std::fprintf(stderr, "silodem: resuming the tradeoff in %s from its result.json\n", o.dir.c_str());
@@ -137,19 +126,80 @@ int resumeTradeoffCommand(const ResumeOptions& o) {
       so, "tradeoff", !o.noRender, o.quiet);
 }
 
+// The checkpoint must belong to the run whose result.json is in the folder: a checkpoint of
+// another study copied in once resumed, overwrote the completed result and left stale figures.
+void checkCheckpointBelongs(const std::string& dir, const std::string& cpPath, const studies::ResolvedConfig& rc) {
+  const std::string resultPath = dir + "/result.json";
+  std::error_code ec;
+  if (!fs::exists(resultPath, ec)) return;  // killed before the packing was measured
+  nlohmann::json r;
+  try {
+    r = studies::parseStrictJson(studies::readFile(resultPath));
+  } catch (const std::exception& e) {
+    throw studies::StateFileError(resultPath + ": not a readable silodem result, so " + cpPath +
+                                  " cannot be matched with it: " + e.what());
+  }
+  const std::string study = r.is_object() ? r.value("study", std::string("(none)")) : "(none)";
+  const nlohmann::json config = r.is_object() ? r.value("config", nlohmann::json()) : nlohmann::json();
+  if (study == rc.config.study && config == rc.json) return;
+  throw studies::StateFileError(cpPath + ": belongs to another run: it continues a " + rc.config.study +
+                                " run (config hash " + studies::configHash(rc.json) + "), but " + resultPath + " is a " +
+                                study + " run (config hash " + studies::configHash(config) +
+                                "); resume the folder it came from, or move it away");
+}
+
 }  // namespace
+
+void validateBenchOptions(const BenchOptions& b) {
+  // More grains than this take hours to pour and settle before the first timed step.
+  constexpr long long kMaxBenchGrains = 1000000, kMaxBenchSteps = 1000000000;
+  auto within = [](const char* field, long long v, long long lo, long long hi, const std::string& what) {
+    if (v < lo || v > hi)
+      throw studies::ConfigError(field, std::to_string(v),
+                                 "an integer from " + std::to_string(lo) + " to " + std::to_string(hi) + what);
+  };
+  within("--n", b.smallN, 1, kMaxBenchGrains, "");
+  within("--large-n", b.largeN, 0, kMaxBenchGrains, " (0 skips the large packing)");
+  within("--steps", b.steps, 1, kMaxBenchSteps, "");
+  if (b.threads.empty()) throw studies::ConfigError("--threads", "[]", "at least one thread count");
+  for (int t : b.threads) within("--threads", t, 1, 256, " (each thread count)");
+  if (!b.lammpsData.empty()) checkOutputFile("--write-lammps", b.lammpsData);
+}
 
 int renderCommand(const std::string& dir, bool quiet) {
 #ifdef SILODEM_HAVE_RENDER
+  // Bad input (2) is told apart from a write that failed (1).
+  std::unique_ptr<studies::FolderLock> lock;
+  try {
+    checkRenderInput(dir);
+    // A run still in progress would have its report overwritten under it.
+    lock = std::make_unique<studies::FolderLock>(dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "silodem: render: %s\n", e.what());
+    return kExitBadInput;
+  }
+  std::string why = probeWritable(dir);
+  std::error_code ec;
+  const std::string figures = dir + "/figures";
+  if (why.empty() && fs::exists(figures, ec))
+    why = fs::is_directory(figures, ec) ? probeWritable(figures) : figures + " exists and is not a folder";
+  if (!why.empty()) {
+    std::fprintf(stderr, "silodem: render: %s: nothing written: %s\n", dir.c_str(), why.c_str());
+    return kExitFailed;
+  }
   try {
     render::RenderStudyOptions o;
     if (!quiet) o.log = [](const std::string& m) { std::fprintf(stderr, "render: %s\n", m.c_str()); };
     const auto files = render::renderStudy(dir, o);
     if (!quiet) std::fprintf(stderr, "render: %zu files written in %s\n", files.size(), dir.c_str());
+    if (files.empty()) {
+      std::fprintf(stderr, "silodem: render: %s: no figure or report could be written\n", dir.c_str());
+      return kExitFailed;
+    }
     return kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "silodem: render %s: %s\n", dir.c_str(), e.what());
-    return kExitBadInput;
+    return kExitFailed;
   }
 #else
   std::fprintf(stderr, "silodem: built without the render library (SILODEM_RENDER=OFF)\n");
@@ -169,10 +219,15 @@ int runCommand(const RunOptions& o) {
   std::string outDir;
   try {
     std::vector<std::string> sets = o.sets;
-    if (o.threads != 0) sets.push_back("threads=" + std::to_string(o.threads));
+    // One rule for --threads and --set threads: 0 is refused, not taken as "the default".
+    if (o.threadsGiven) {
+      if (o.threads < 1 || o.threads > 256)
+        throw studies::ConfigError("--threads", std::to_string(o.threads), "an integer from 1 to 256");
+      sets.push_back("threads=" + std::to_string(o.threads));
+    }
     rc = studies::resolveConfig(o.study, o.preset, o.configFile, sets);
-    outDir = o.outDir.empty() ? freshOutDir(o.study) : o.outDir;
-    checkWritable(outDir);
+    outDir = o.outGiven ? o.outDir : freshOutDir(o.study);
+    checkRunOutput(outDir);
   } catch (const studies::ConfigError& e) {
     std::fprintf(stderr, "silodem: %s\n", e.what());
     return kExitBadInput;
@@ -192,16 +247,24 @@ int runCommand(const RunOptions& o) {
 
 int resumeCommand(const ResumeOptions& o) {
   const std::string path = studies::checkpointPath(o.dir);
-  if (!fs::is_directory(o.dir)) {
-    std::fprintf(stderr, "silodem: resume: %s: no such run folder\n", o.dir.c_str());
+  std::error_code ec;
+  if (!fs::is_directory(o.dir, ec)) {
+    std::fprintf(stderr, "silodem: resume: %s: no such run folder%s\n", o.dir.c_str(),
+                 ec ? (": " + ec.message()).c_str() : "");
     return kExitBadInput;
   }
-  if (!fs::exists(path) && tradeoffInterrupted(o.dir)) return resumeTradeoffCommand(o);
-  if (!fs::exists(path)) {
+  if (studies::FolderLock::heldElsewhere(o.dir)) {
+    std::fprintf(stderr, "silodem: resume: %s: another silodem process is running in this folder; wait for it or stop it first\n",
+                 o.dir.c_str());
+    return kExitBadInput;
+  }
+  const bool hasCheckpoint = fs::symlink_status(path, ec).type() != fs::file_type::not_found && !ec;
+  if (!hasCheckpoint && tradeoffInterrupted(o.dir)) return resumeTradeoffCommand(o);
+  if (!hasCheckpoint) {
     std::string why = "no checkpoint to resume from";
     try {
-      const nlohmann::json r = nlohmann::json::parse(studies::readFile(o.dir + "/result.json"));
-      if (r.value("complete", false)) why += " (" + o.dir + "/result.json says the run is complete)";
+      const nlohmann::json r = studies::parseStrictJson(studies::readFile(o.dir + "/result.json"));
+      if (r.is_object() && r.value("complete", false)) why += " (" + o.dir + "/result.json says the run is complete)";
     } catch (const std::exception&) {
     }
     std::fprintf(stderr, "silodem: resume: %s: %s\n", path.c_str(), why.c_str());
@@ -212,6 +275,7 @@ int resumeCommand(const ResumeOptions& o) {
   try {
     cp = studies::loadCheckpointFile(path);
     rc = studies::checkpointConfig(cp, path);
+    checkCheckpointBelongs(o.dir, path, rc);
   } catch (const studies::StateFileError& e) {
     std::fprintf(stderr, "silodem: resume: %s\n", e.what());
     return kExitBadInput;
@@ -219,9 +283,8 @@ int resumeCommand(const ResumeOptions& o) {
     std::fprintf(stderr, "silodem: resume: %s: the checkpoint's config is refused: %s\n", path.c_str(), e.what());
     return kExitBadInput;
   }
-  if (::access(o.dir.c_str(), W_OK) != 0) {
-    std::fprintf(stderr, "silodem: resume: %s: cannot write in the run folder: %s\n", o.dir.c_str(),
-                 std::strerror(errno));
+  if (const std::string why = probeWritable(o.dir); !why.empty()) {
+    std::fprintf(stderr, "silodem: resume: %s: %s\n", o.dir.c_str(), why.c_str());
     return kExitBadInput;
   }
   const nlohmann::json app = cp.header["study"].value("app", nlohmann::json::object());

@@ -14,7 +14,9 @@ constexpr int kExitOk = 0, kExitFailed = 1, kExitBadInput = 2, kExitNumerical = 
 struct RunOptions {
   std::string study, preset = "quick", configFile, outDir;
   std::vector<std::string> sets;
-  int threads = 0;  // 0: keep the config's
+  int threads = 0;
+  bool threadsGiven = false;  // --threads given: overrides the config's (and must be 1 to 256)
+  bool outGiven = false;      // --out given, even as "" (refused): else a fresh ./silodem-out/ folder
   bool render = true;
   bool quiet = false;
 };
@@ -30,7 +32,14 @@ int resumeCommand(const ResumeOptions& options);
 int defaultCommand(bool quiet);  // the quick upward and downward sweeps
 int listCommand();
 int showCommand(const std::string& study, const std::string& preset);
+// 0 done, 1 nothing (or not everything) could be written, 2 a damaged or missing input (the
+// file named) or a folder another process is running in.
 int renderCommand(const std::string& dir, bool quiet);
+
+struct BenchOptions;
+// Throws ConfigError naming the option: grain counts, steps and thread counts out of range, a
+// --write-lammps path that cannot be written.
+void validateBenchOptions(const BenchOptions& options);
 
 // Stop requests: the SIGINT/SIGTERM handler (main.cpp) calls requestStop(signo), which is
 // async-signal-safe; running studies poll stopSignal() between chunks of steps, write a

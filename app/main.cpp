@@ -1,5 +1,7 @@
 // silodem: the command-line front end. Parses arguments, then hands typed options on.
 #include <csignal>
+#include <cstdio>
+#include <new>
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -7,6 +9,8 @@
 #include "bench.h"
 #include "bench_savings.h"
 #include "commands.h"
+#include "silodem/studies/config_io.h"
+#include "silodem/studies/state_file.h"
 
 namespace {
 
@@ -30,7 +34,7 @@ void installStopHandlers() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   using namespace silodem::app;
   CLI::App app{"silodem: granular packings with moving side walls (DEM).\n"
                "Without a subcommand: the quick upward and downward wall sweeps into ./silodem-out/"};
@@ -88,6 +92,8 @@ int main(int argc, char** argv) {
   }
   if (*runCmd) {
     run.render = runCmd->count("--no-render") == 0;
+    run.threadsGiven = runCmd->count("--threads") > 0;
+    run.outGiven = runCmd->count("--out") > 0;
     run.quiet = run.quiet || quiet;
     installStopHandlers();
     return runCommand(run);
@@ -100,7 +106,35 @@ int main(int argc, char** argv) {
   if (*showCmd) return showCommand(showStudy, showPreset);
   if (*listCmd) return listCommand();
   if (*renderCmd) return renderCommand(renderDir, quiet);
-  if (*b) return bench.savings ? runSavings(bench) : runBench(bench);
+  if (*b) {
+    validateBenchOptions(bench);
+    return bench.savings ? runSavings(bench) : runBench(bench);
+  }
   installStopHandlers();
   return defaultCommand(quiet);
+}
+
+// No input may end the program with an uncaught exception (once a directory as --config threw
+// std::ios_failure, bench --n 1e9 std::bad_alloc): what a command did not map to an exit code
+// itself is mapped here, with a message.
+int main(int argc, char** argv) {
+  using namespace silodem;
+  try {
+    return run(argc, argv);
+  } catch (const studies::ConfigError& e) {
+    std::fprintf(stderr, "silodem: %s\n", e.what());
+    return app::kExitBadInput;
+  } catch (const studies::StateFileError& e) {
+    std::fprintf(stderr, "silodem: %s\n", e.what());
+    return app::kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "silodem: out of memory (a bound on the input is missing: please report it)\n");
+    return app::kExitFailed;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "silodem: failed: %s\n", e.what());
+    return app::kExitFailed;
+  } catch (...) {
+    std::fprintf(stderr, "silodem: failed with an unknown error\n");
+    return app::kExitFailed;
+  }
 }

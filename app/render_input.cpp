@@ -1,0 +1,134 @@
+#include "render_input.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "silodem/studies/atomic_file.h"
+#include "silodem/studies/strict_json.h"
+
+namespace silodem::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void refuse(const fs::path& file, const std::string& why) {
+  throw RenderInputError(file.string() + ": " + why);
+}
+
+std::vector<std::string> cells(const std::string& line) {
+  std::vector<std::string> out(1);
+  for (char c : line) {
+    if (c == ',') out.emplace_back();
+    else if (c != '\r') out.back().push_back(c);
+  }
+  return out;
+}
+
+bool finiteNumber(const std::string& s) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(v);
+}
+
+// A snapshot CSV as snapshot.cpp writes it: a header, then one row of finite numbers a grain.
+void checkCsv(const fs::path& csv, long long expectedRows) {
+  std::string bytes;
+  try {
+    bytes = studies::readFile(csv.string());
+  } catch (const std::exception& e) {
+    refuse(csv, std::string("cannot read the snapshot: ") + e.what());
+  }
+  std::istringstream in(bytes);
+  std::string line;
+  std::vector<std::string> header;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') {
+      header = cells(line);
+      break;
+    }
+  for (const char* need : {"x", "y", "z", "radius"})
+    if (std::find(header.begin(), header.end(), need) == header.end())
+      refuse(csv, std::string("no column '") + need + "' in the header");
+  long long rows = 0;
+  for (long long lineNo = 2; std::getline(in, line); ++lineNo) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> c = cells(line);
+    if (c.size() != header.size())
+      refuse(csv, "line " + std::to_string(lineNo) + " has " + std::to_string(c.size()) + " cells, the header " +
+                      std::to_string(header.size()) + " (a truncated or damaged file)");
+    for (size_t k = 0; k < c.size(); ++k)
+      if (!finiteNumber(c[k]))
+        refuse(csv, "line " + std::to_string(lineNo) + ", column " + header[k] + ": \"" + c[k].substr(0, 40) +
+                        "\" is not a finite number");
+    ++rows;
+  }
+  if (expectedRows >= 0 && rows != expectedRows)
+    refuse(csv, std::to_string(rows) + " rows, but result.json's packing has " + std::to_string(expectedRows) +
+                    " grains (a truncated file?)");
+}
+
+const json& field(const json& j, const char* key, json::value_t type, const fs::path& file, const std::string& where) {
+  auto it = j.find(key);
+  if (it == j.end() || it->type() != type)
+    refuse(file, where + key + " must be " + (type == json::value_t::array ? "an array" : type == json::value_t::object ? "an object" : "a string"));
+  return *it;
+}
+
+void checkSnapshot(const json& snap, const fs::path& dir, const fs::path& file, const std::string& where,
+                   long long rows) {
+  if (!snap.is_object()) refuse(file, where + " must be an object");
+  const json& csv = field(snap, "particles_file", json::value_t::string, file, where + ".");
+  checkCsv(dir / csv.get<std::string>(), rows);
+}
+
+}  // namespace
+
+void checkRenderInput(const std::string& dirName) {
+  const fs::path dir = dirName;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) refuse(dir, ec ? ec.message() : "no such run folder");
+  const fs::path file = dir / "result.json";
+  json r;
+  try {
+    r = studies::parseStrictJson(studies::readFile(file.string()));
+  } catch (const std::exception& e) {
+    refuse(file, std::string("not a readable silodem result: ") + e.what());
+  }
+  if (!r.is_object()) refuse(file, std::string("holds a JSON ") + r.type_name() + ", not a silodem result object");
+  const std::string study = field(r, "study", json::value_t::string, file, "").get<std::string>();
+  field(r, "config", json::value_t::object, file, "");
+  if (study == "tradeoff") return;  // a grid of runs with no snapshots (tradeoff.h)
+  // A run stopped before its packing was measured has neither yet; with one, the other.
+  long long grains = -1;
+  if (r.contains("packing")) {
+    const json& p = field(r, "packing", json::value_t::object, file, "");
+    if (!p.value("n_mobile", json()).is_number_integer() || !p.value("n_base", json()).is_number_integer())
+      refuse(file, "packing.n_mobile and packing.n_base must be integers");
+    grains = p["n_mobile"].get<long long>() + p["n_base"].get<long long>();
+    checkSnapshot(field(p, "snapshot", json::value_t::object, file, "packing."), dir, file, "packing.snapshot", grains);
+  }
+  if (r.contains("runs")) {
+    const json& runs = field(r, "runs", json::value_t::array, file, "");
+    for (size_t i = 0; i < runs.size(); ++i) {
+      const std::string where = "runs[" + std::to_string(i) + "]";
+      if (!runs[i].is_object()) refuse(file, where + " must be an object");
+      const json& snaps = field(runs[i], "snapshots", json::value_t::array, file, where + ".");
+      for (size_t k = 0; k < snaps.size(); ++k)
+        checkSnapshot(snaps[k], dir, file, where + ".snapshots[" + std::to_string(k) + "]", grains);
+    }
+  } else if (grains >= 0) {
+    refuse(file, "has a packing but no runs array");
+  }
+}
+
+}  // namespace silodem::app
