@@ -321,9 +321,12 @@ void validatePacking(const PackingConfig& p) {
   greater("packing.settle_max_time", p.settle_max_time, 0);
 }
 
-void validateMeasure(const MeasureConfig& m) {
+void validateMeasure(const MeasureConfig& m, double dt) {
   greater("measure.slab_thickness", m.slab_thickness, 0);
   greater("measure.series_interval", m.series_interval, 0);
+  // Shorter than a step would still sample once a step: what was asked for cannot be had.
+  if (!(m.series_interval >= dt))
+    fail("measure.series_interval", m.series_interval, ">= model.dt = " + num(dt), "shorter than one time step");
   intWithin("measure.zeta_bins", m.zeta_bins, 2, kMaxZetaBins);
   atLeast("measure.dz_min_z", m.dz_min_z, 0);
   atLeast("measure.dz_top_exclude", m.dz_top_exclude, 0);
@@ -610,7 +613,7 @@ void validate(const StudyConfig& c) {
   greater("progress_interval", c.progress_interval, 0);
   validateModel(c.model);
   validatePacking(c.packing);
-  validateMeasure(c.measure);
+  validateMeasure(c.measure, c.model.dt);
   if (c.study == "tradeoff") validateTradeoff(c.tradeoff, c.model);
   else validateSweep(c.sweep, c.study);
   validateResources(c);
@@ -685,7 +688,7 @@ void applySet(json& cfg, const std::string& assignment) {
   } catch (const JsonStructureError& e) {
     throw ConfigError("--set", json(assignment).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
                       "a value without duplicate keys, nested at most " + std::to_string(kMaxJsonDepth) + " deep",
-                      e.what());
+                      "in the value for " + path + ": " + e.what());
   }
 
   // The schema is the shape of a full config; the defaults are only there to give it keys.

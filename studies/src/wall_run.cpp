@@ -172,9 +172,13 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
   // Integer step counts for every event, so the schedule has no round-off drift; the loops
   // below step at most kChunkSteps at a time and may checkpoint after any chunk.
   std::vector<int64_t> snapSteps;
+  // Distances this run's wall does not reach (a slow wall for t_s) are listed in its result:
+  // validate() refuses only those no run of the sweep reaches.
+  std::vector<double> beyondMove;
   for (double d : cfg.sweep.snapshot_distances) {
     const int64_t s = std::llround(d / std::fabs(speed) / dt);
     if (s > 0 && s < moveSteps) snapSteps.push_back(s);
+    else if (s >= moveSteps) beyondMove.push_back(d);
   }
   std::sort(snapSteps.begin(), snapSteps.end());
   const int64_t seriesSteps = std::max<int64_t>(1, std::llround(cfg.measure.series_interval / dt));
@@ -328,6 +332,7 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
   run["relaxed_to_threshold"] = settled;
   run["snapshots"] = nlohmann::json::array();
   for (const Snapshot& s : snaps) run["snapshots"].push_back(s.json);
+  run["snapshot_distances_beyond_move"] = quantities(beyondMove, "d");
   run["series"] = series.json();
   run["displacements"] = {displacementJson(start, stop, "movement", cfg),
                           displacementJson(stop, relaxed, "relaxation", cfg)};
