@@ -23,6 +23,10 @@ target_compile_definitions(test_study PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE
 silodem_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE SILODEM_BIN="$<TARGET_FILE:silodem>")
 add_dependencies(test_cli silodem)
+# Every bad input refused by the binary: the table-driven corpus.
+silodem_test(test_bad_inputs test_bad_inputs.cpp)
+target_compile_definitions(test_bad_inputs PRIVATE SILODEM_BIN="$<TARGET_FILE:silodem>")
+add_dependencies(test_bad_inputs silodem)
 if(SILODEM_RENDER)
   add_subdirectory(render)
 endif()
