@@ -14,7 +14,7 @@ silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp te
              test_threads.cpp test_statics.cpp test_extra_work.cpp)
 silodem_test(test_fits test_fits.cpp)
 silodem_test(test_measurements test_measurements.cpp)
-silodem_test(test_config test_config.cpp)
+silodem_test(test_config test_config.cpp test_strict_json.cpp test_config_bounds.cpp)
 silodem_test(test_stability test_stability.cpp)
 silodem_test(test_study test_study.cpp)
 silodem_test(test_tradeoff test_tradeoff.cpp)
