@@ -32,9 +32,8 @@ void installStopHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-}  // namespace
-
-int run(int argc, char** argv) {
+// Parses the command line and runs the subcommand; main() maps what escapes.
+int dispatch(int argc, char** argv) {
   using namespace silodem::app;
   CLI::App app{"silodem: granular packings with moving side walls (DEM).\n"
                "Without a subcommand: the quick upward and downward wall sweeps into ./silodem-out/"};
@@ -114,13 +113,15 @@ int run(int argc, char** argv) {
   return defaultCommand(quiet);
 }
 
+}  // namespace
+
 // No input may end the program with an uncaught exception (once a directory as --config threw
 // std::ios_failure, bench --n 1e9 std::bad_alloc): what a command did not map to an exit code
 // itself is mapped here, with a message.
 int main(int argc, char** argv) {
   using namespace silodem;
   try {
-    return run(argc, argv);
+    return dispatch(argc, argv);
   } catch (const studies::ConfigError& e) {
     std::fprintf(stderr, "silodem: %s\n", e.what());
     return app::kExitBadInput;
