@@ -111,6 +111,10 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
                       Checkpointer* cp, const PhaseResume* resume) {
   const double dt = cfg.model.dt;
   const double moveTime = cfg.sweep.move_time > 0 ? cfg.sweep.move_time : cfg.sweep.move_distance / std::fabs(speed);
+  // validate() bounds the steps (config_bounds.h); a config built in code that skipped it must
+  // not have llround overflow into a one-step run reported as complete.
+  if (!(moveTime / dt <= 9e18)) throw StudyError("the wall movement of " + std::to_string(moveTime) +
+                                                 " tau does not fit a step count at dt = " + std::to_string(dt));
   const int64_t moveSteps = std::max<int64_t>(1, std::llround(moveTime / dt));
   // The run's first state: the packing with the wall program started. A resumed run re-makes
   // it for the start snapshot's particles and contacts.
@@ -168,9 +172,13 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
   // Integer step counts for every event, so the schedule has no round-off drift; the loops
   // below step at most kChunkSteps at a time and may checkpoint after any chunk.
   std::vector<int64_t> snapSteps;
+  // Distances this run's wall does not reach (a slow wall for t_s) are listed in its result:
+  // validate() refuses only those no run of the sweep reaches.
+  std::vector<double> beyondMove;
   for (double d : cfg.sweep.snapshot_distances) {
     const int64_t s = std::llround(d / std::fabs(speed) / dt);
     if (s > 0 && s < moveSteps) snapSteps.push_back(s);
+    else if (s >= moveSteps) beyondMove.push_back(d);
   }
   std::sort(snapSteps.begin(), snapSteps.end());
   const int64_t seriesSteps = std::max<int64_t>(1, std::llround(cfg.measure.series_interval / dt));
@@ -324,6 +332,7 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
   run["relaxed_to_threshold"] = settled;
   run["snapshots"] = nlohmann::json::array();
   for (const Snapshot& s : snaps) run["snapshots"].push_back(s.json);
+  run["snapshot_distances_beyond_move"] = quantities(beyondMove, "d");
   run["series"] = series.json();
   run["displacements"] = {displacementJson(start, stop, "movement", cfg),
                           displacementJson(stop, relaxed, "relaxation", cfg)};
