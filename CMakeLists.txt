@@ -16,7 +16,7 @@ option(SILODEM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 # The engine is built for the machine it runs on (build.sh builds where it runs): AVX2/AVX-512
 # and fused multiply-add cut the contact kernel's instructions by a quarter. valgrind does not
 # know AVX-512: profile with -DSILODEM_ARCH_FLAGS="-march=x86-64-v3;-ffp-contract=fast".
-set(SILODEM_ARCH_FLAGS "-march=native;-ffp-contract=fast" CACHE STRING "Target ISA flags for the engine")
+set(SILODEM_ARCH_FLAGS "-march=native;-ffp-contract=fast;-fno-math-errno" CACHE STRING "Target ISA flags for the engine")
 
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

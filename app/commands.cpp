@@ -160,6 +160,7 @@ void validateBenchOptions(const BenchOptions& b) {
   };
   within("--n", b.smallN, 1, kMaxBenchGrains, "");
   within("--large-n", b.largeN, 0, kMaxBenchGrains, " (0 skips the large packing)");
+  within("--huge-n", b.hugeN, 0, kMaxBenchGrains, " (0 skips the R = 20 d packing)");
   within("--steps", b.steps, 1, kMaxBenchSteps, "");
   if (b.threads.empty()) throw studies::ConfigError("--threads", "[]", "at least one thread count");
   for (int t : b.threads) within("--threads", t, 1, 256, " (each thread count)");

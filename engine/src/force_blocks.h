@@ -16,7 +16,10 @@ namespace silodem {
 
 struct ForceBlocks {
   // 12 = lcm(1, 2, 3, 4): one to four threads get equal shares.
-  static constexpr int kBlocks = 12;
+#ifndef SILODEM_FORCE_BLOCKS
+#define SILODEM_FORCE_BLOCKS 12
+#endif
+  static constexpr int kBlocks = SILODEM_FORCE_BLOCKS;
   int32_t blockStart[kBlocks + 1] = {};
   std::vector<int32_t> crossBegin;  // per particle: first entry whose partner lies in a later block
   std::vector<int32_t> crossSlot;   // n + 1: slot of particle i's first cross entry

@@ -13,6 +13,7 @@
 #include "contact_law.h"
 #include "force_blocks.h"
 #include "neighbor_list.h"
+#include "pair_kernel.h"
 #include "spatial_order.h"
 #include "stage_clock.h"
 #include "team_chooser.h"
@@ -362,63 +363,10 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   auto radiusOf = [&](int k) { if constexpr (U) return s.uRadius; else return rad[k]; };
   auto invMassOf = [&](int k) { if constexpr (U) return k < nMob ? s.uInvMass : 0.0; else return invMass[k]; };
   auto invInertiaOf = [&](int k) { if constexpr (U) return s.uInvInertia; else return invInertia[k]; };
-  auto massOf = [&](int k) { if constexpr (U) return s.uMass; else return mass[k]; };
-  const double rsU = s.uRadius + s.uRadius;
-  const double meffMobile = 1.0 / (s.uInvMass + s.uInvMass), meffBase = 1.0 / (s.uInvMass + 0.0);
 
-  auto pairBlock = [&](int b0, int b1) {
-    for (int k = b0; k < b1; ++k) {
-      force[k] = k < nMob ? massOf(k) * g : Vec3{};
-      if constexpr (Rot) torque[k] = {};
-    }
-    for (int i = b0; i < b1; ++i) {
-      const Vec3 ri = pos[i], vi = vel[i], wi = omega[i];
-      const double ai = radiusOf(i);
-      const double imi = invMassOf(i);
-      Vec3 Fi{}, Ti{};
-      const int split = crossBegin[i], eEnd = off[i + 1];
-      Vec3* __restrict cf = crossF + (crossSlot[i] - split);
-      Vec3* __restrict ct = PF ? crossT + (crossSlot[i] - split) : nullptr;
-      for (int e = off[i]; e < eEnd; ++e) {
-        const int j = partner[e];
-        const bool local = e < split;
-        const Vec3 d = ri - pos[j];
-        const double r2 = norm2(d);
-        const double aj = radiusOf(j);
-        const double rs = U ? rsU : ai + aj;
-        if (r2 >= rs * rs) {
-          if constexpr (PF) shear[e] = {};
-          if (!local) {
-            cf[e] = {};
-            if constexpr (PF) ct[e] = {};
-          }
-          continue;
-        }
-        const double r = std::sqrt(r2);
-        const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
-        Vec3 vrel = vi - vel[j];
-        // The rotational part of the surface velocity is tangential: only friction sees it.
-        if constexpr (PF) vrel -= cross(ai * wi + aj * omega[j], nrm);
-        double meff;
-        if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
-        else meff = 1.0 / (imi + invMass[j]);
-        Vec3 dummy{};
-        const ContactResult c =
-            contactForce<L, PF, true>(rs - r, nrm, vrel, meff, mu, lc, PF ? shear[e] : dummy);
-        Fi += c.force;
-        if constexpr (PF) Ti -= ai * c.nxFt;
-        if (local) {
-          force[j] -= c.force;
-          if constexpr (PF) torque[j] -= aj * c.nxFt;
-        } else {
-          cf[e] = c.force;
-          if constexpr (PF) ct[e] = c.nxFt;
-        }
-      }
-      force[i] += Fi;
-      if constexpr (Rot) torque[i] += Ti;
-    }
-  };
+  PairKernelData kd{off, partner, shear, crossBegin, crossSlot, crossF, crossT, pos, vel, omega, force, torque,
+                    rad, invMass, mass, nMob, g, mu, lc, s.uRadius, s.uMass, s.uInvMass};
+  auto pairBlock = [&kd](int b0, int b1) { pairForces<L, PF, Rot, U>(kd, b0, b1); };
 
   RunResult result;
   auto body = [&](int tid) {
