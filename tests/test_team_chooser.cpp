@@ -7,15 +7,16 @@ using silodem::TeamChooser;
 
 namespace {
 
-// Runs `chunks` chunks of 200 steps, each taking `perStep(team)` seconds a step; returns the
-// fraction of chunks run on one thread.
+// Runs `chunks` chunks of 200 steps (a probe: 50), each taking `perStep(team)` seconds a step;
+// returns the fraction of chunks run on one thread.
 template <class Cost>
 double runChunks(TeamChooser& c, int chunks, Cost perStep) {
   int onOne = 0;
   for (int k = 0; k < chunks; ++k) {
-    const int team = c.next(200);
+    int64_t steps = 200;
+    const int team = c.next(&steps);
     onOne += team == 1;
-    c.record(team, 200, 200 * perStep(team));
+    c.record(team, steps, steps * perStep(team));
   }
   return static_cast<double>(onOne) / chunks;
 }
@@ -47,9 +48,10 @@ TEST(TeamChooser, SmallGainsOrShortChunksDoNotSwitch) {
   runChunks(c, 2000, [](int team) { return team == 2 ? 1.0 : 0.95; });  // within the 10 % margin
   EXPECT_EQ(c.active(), 2);
   for (int k = 0; k < 1000; ++k) {
-    const int team = c.next(10);
+    int64_t steps = 10;
+    const int team = c.next(&steps);
     EXPECT_EQ(team, 2);  // no probes on chunks too short to time
-    c.record(team, 10, 10 * (team == 2 ? 6.0 : 1.0));
+    c.record(team, steps, steps * (team == 2 ? 6.0 : 1.0));
   }
   EXPECT_EQ(c.active(), 2);
 }

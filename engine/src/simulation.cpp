@@ -573,25 +573,29 @@ bool Simulation::step(int64_t n, NumericalError* error) {
   int64_t k = 0;
   while (k < n) {
     const int64_t chunk = std::min(n - k, kCheckEvery - s.steps % kCheckEvery);
-    int64_t done = 0;
-    bool atForces = false;
-    s.team = s.teams.next(chunk);
-    double stepping = 0;
-    while (done < chunk) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const Impl::RunResult r = s.runFn(s, chunk - done, atForces);
-      stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      done += r.completed;
-      atForces = r.needRebuild;
-      if (r.needRebuild) {
-        StageClock sc(s.timing);
-        const double h = 0.5 * s.cfg.skin;
-        s.rebuild(Impl::reorderDue(s.steps), s.cfg.forceRebuildEveryStep || s.maxDisplacement2() > h * h);
-        sc.lap(s.times.rebuild);
-        ++s.times.rebuilds;
+    // The chunk in parts: a probe of the other team size (see TeamChooser) runs first.
+    for (int64_t done = 0; done < chunk;) {
+      int64_t part = chunk - done;
+      s.team = s.teams.next(&part);
+      double stepping = 0;
+      bool atForces = false;
+      for (int64_t partDone = 0; partDone < part;) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Impl::RunResult r = s.runFn(s, part - partDone, atForces);
+        stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        partDone += r.completed;
+        atForces = r.needRebuild;
+        if (r.needRebuild) {
+          StageClock sc(s.timing);
+          const double h = 0.5 * s.cfg.skin;
+          s.rebuild(Impl::reorderDue(s.steps), s.cfg.forceRebuildEveryStep || s.maxDisplacement2() > h * h);
+          sc.lap(s.times.rebuild);
+          ++s.times.rebuilds;
+        }
       }
+      s.teams.record(s.team, part, stepping);
+      done += part;
     }
-    s.teams.record(s.team, chunk, stepping);
     k += chunk;
     if (s.timing) s.times.steps += chunk;
     if (s.steps % kCheckEvery == 0 || k == n) {

@@ -3,9 +3,10 @@
 // step) lose badly when another process holds a core: a thread that is descheduled stalls
 // the other at every barrier. Since any thread count gives bit-identical results, the team can
 // change at any time, so it is chosen by measurement: the step keeps timing its chunks, now
-// and then times one chunk on the other team size (all allowed threads, or one), and switches
-// when that is clearly faster. Probes that lose come ever more rarely (at most one chunk in
-// kMaxProbeEvery: under 1 % of the steps), a probe that wins resets the interval.
+// and then runs a short probe (kProbeSteps) on the other team size (all allowed threads, or
+// one), and switches when that is clearly faster. The first probe comes after two chunks;
+// each probe that loses makes the next four times rarer (down to one in kMaxProbeEvery chunks: a fraction of
+// a percent of the steps), a probe that wins resets the interval.
 #include <algorithm>
 #include <cstdint>
 
@@ -13,8 +14,9 @@ namespace silodem {
 
 class TeamChooser {
  public:
-  static constexpr int kMinProbeEvery = 16, kMaxProbeEvery = 256;  // chunks (of up to 200 steps)
-  static constexpr int64_t kMinChunk = 50;   // steps; shorter chunks time too noisily
+  static constexpr int kFirstProbe = 2, kMinProbeEvery = 4, kMaxProbeEvery = 256;  // chunks (of up to 200 steps)
+  static constexpr int64_t kMinChunk = 40;    // steps; shorter chunks time too noisily
+  static constexpr int64_t kProbeSteps = 50;  // steps a probe runs
   static constexpr double kSwitchBelow = 0.9;  // the other team must take < 90 % of the time
 
   void reset(int allowed, bool adaptive) {
@@ -23,13 +25,15 @@ class TeamChooser {
     active_ = allowed_;
     perStep_ = 0;
     sinceProbe_ = 0;
-    probeEvery_ = kMinProbeEvery;
+    probeEvery_ = kFirstProbe;
     probing_ = false;
   }
-  // The team for the next chunk of `steps` steps.
-  int next(int64_t steps) {
-    probing_ = adaptive_ && allowed_ > 1 && steps >= kMinChunk && perStep_ > 0 && sinceProbe_ >= probeEvery_;
-    return probing_ ? other() : active_;
+  // The team for the next `*steps` steps (the rest of a chunk); a probe shortens *steps.
+  int next(int64_t* steps) {
+    probing_ = adaptive_ && allowed_ > 1 && *steps >= kMinChunk && perStep_ > 0 && sinceProbe_ >= probeEvery_;
+    if (!probing_) return active_;
+    *steps = std::min(*steps, kProbeSteps);
+    return other();
   }
   // The chunk just run on `team` threads took `seconds` for `steps` steps.
   void record(int team, int64_t steps, double seconds) {
@@ -43,7 +47,7 @@ class TeamChooser {
         perStep_ = perStep;
         probeEvery_ = kMinProbeEvery;
       } else {
-        probeEvery_ = std::min(2 * probeEvery_, kMaxProbeEvery);
+        probeEvery_ = std::min(4 * probeEvery_, kMaxProbeEvery);
       }
       return;
     }
@@ -57,7 +61,7 @@ class TeamChooser {
   int allowed_ = 1, active_ = 1;
   bool adaptive_ = true, probing_ = false;
   double perStep_ = 0;  // seconds a step on the active team, smoothed
-  int sinceProbe_ = 0, probeEvery_ = kMinProbeEvery;
+  int sinceProbe_ = 0, probeEvery_ = kFirstProbe;
 };
 
 }  // namespace silodem
