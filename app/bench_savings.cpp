@@ -67,13 +67,15 @@ int runSavings(const BenchOptions& o) {
   std::fprintf(stderr, "bench: settling the packings (%d grains, R = %g d, with and without friction)...\n", n, radius);
   const Packing frictional = buildPacking(n, radius, "paper", o.cacheDir);
   const Packing frictionless = buildPacking(n, radius, "frictionless", o.cacheDir);
-  SceneConfig::ExtraWork none, rotation, tangential, immobilePairs;
+  SceneConfig::ExtraWork none, rotation, tangential, immobilePairs, perGrain;
   rotation.rotation = true;
+  perGrain.perGrainProperties = true;
   tangential.tangential = true;
   immobilePairs.immobilePairs = true;
   const std::vector<Variant> vs{
       {"frictional scene, as needed", &frictional, none},
       {"frictional scene + pairs of immobile base grains", &frictional, immobilePairs},
+      {"frictional scene + radius and mass read per grain", &frictional, perGrain},
       {"frictionless scene, as needed", &frictionless, none},
       {"frictionless scene + rotation integrated", &frictionless, rotation},
       {"frictionless scene + tangential springs and rotation", &frictionless, tangential},
@@ -100,17 +102,21 @@ int runSavings(const BenchOptions& o) {
   out["particles"] = frictional.state.particles.size();
   out["method"] = "best of 3 interleaved repetitions per variant; particle-steps per second";
   auto rel = [&](size_t k, size_t base) { return t[k].rate / t[base].rate; };
+  // Indices into vs.
+  constexpr size_t kFrictional = 0, kImmobilePairs = 1, kPerGrain = 2, kFrictionless = 3, kRotation = 4,
+                   kTangential = 5;
   for (size_t k = 0; k < vs.size(); ++k)
     out["variants"].push_back({{"name", vs[k].name},
                                {"particle_steps_per_second", t[k].rate},
                                {"neighbors_per_particle", t[k].neighborsPerParticle},
                                {"contacts_per_particle", t[k].contactsPerParticle}});
   out["savings"] = {
-      {"immobile_pairs_speedup", rel(0, 1)},
-      {"immobile_pair_list_fraction", 1 - t[0].neighborsPerParticle / t[1].neighborsPerParticle},
-      {"rotation_speedup", rel(2, 3)},
-      {"tangential_and_rotation_speedup", rel(2, 4)},
-      {"frictionless_over_frictional", rel(2, 0)},
+      {"immobile_pairs_speedup", rel(kFrictional, kImmobilePairs)},
+      {"immobile_pair_list_fraction", 1 - t[kFrictional].neighborsPerParticle / t[kImmobilePairs].neighborsPerParticle},
+      {"alike_grains_constants_speedup", rel(kFrictional, kPerGrain)},
+      {"rotation_speedup", rel(kFrictionless, kRotation)},
+      {"tangential_and_rotation_speedup", rel(kFrictionless, kTangential)},
+      {"frictionless_over_frictional", rel(kFrictionless, kFrictional)},
       {"series_sample_seconds", seriesSeconds},
       {"series_sample_in_steps", seriesSeconds / stepSeconds},
       {"series_overhead_at_interval", seriesSeconds / stepSeconds / stepsPerSample},
@@ -126,10 +132,11 @@ int runSavings(const BenchOptions& o) {
     std::printf("  %-55s %.3g particle-steps/s (%.1f neighbours, %.2f contacts per particle)\n", vs[k].name,
                 t[k].rate, t[k].neighborsPerParticle, t[k].contactsPerParticle);
   std::printf("savings:\n");
-  std::printf("  never listing immobile pairs: %.3fx (they are %.2f %% of the list)\n", rel(0, 1),
-              100 * (1 - t[0].neighborsPerParticle / t[1].neighborsPerParticle));
-  std::printf("  skipping rotation without friction: %.3fx\n", rel(2, 3));
-  std::printf("  skipping tangential work, springs and rotation without friction: %.3fx\n", rel(2, 4));
+  std::printf("  never listing immobile pairs: %.3fx (they are %.2f %% of the list)\n", rel(kFrictional, kImmobilePairs),
+              100 * (1 - t[kFrictional].neighborsPerParticle / t[kImmobilePairs].neighborsPerParticle));
+  std::printf("  one radius and mass as constants (all grains alike): %.3fx\n", rel(kFrictional, kPerGrain));
+  std::printf("  skipping rotation without friction: %.3fx\n", rel(kFrictionless, kRotation));
+  std::printf("  skipping tangential work, springs and rotation without friction: %.3fx\n", rel(kFrictionless, kTangential));
   std::printf("  a series sample (height, apparent mass, saturation stress, kinetic energy) costs %.3g ms = %.2f steps;\n"
               "    at the default interval (%g steps) it adds %.3f %% to the run; nothing is measured in between\n",
               1e3 * seriesSeconds, seriesSeconds / stepSeconds, stepsPerSample,

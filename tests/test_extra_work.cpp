@@ -57,3 +57,20 @@ TEST(ExtraWork, ImmobilePairsAreOnlyListedWhenAskedFor) {
   // The rough base touches itself: listing its pairs is work the lean list never does.
   EXPECT_GT(full.neighborEntries(), lean.neighborEntries());
 }
+
+// Alike grains use constants for radius and mass; reading them per grain gives the same bits.
+TEST(ExtraWork, ConstantsForAlikeGrainsChangeNothing) {
+  auto pour = [](bool perGrain) {
+    SceneConfig c;
+    c.cylinderRadius = 4;
+    c.extraWork.perGrainProperties = perGrain;
+    Simulation sim = studies::baseAndColumn(c, 300, 7);
+    EXPECT_TRUE(sim.step(12000));
+    return sim;
+  };
+  const Simulation lean = pour(false), full = pour(true);
+  EXPECT_TRUE(sameBits(lean.particles().pos, full.particles().pos));
+  EXPECT_TRUE(sameBits(lean.particles().vel, full.particles().vel));
+  EXPECT_TRUE(sameBits(lean.particles().omega, full.particles().omega));
+  EXPECT_GT(lean.observe().kineticRotational, 0);  // friction and rotation in play
+}

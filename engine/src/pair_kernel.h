@@ -1,0 +1,125 @@
+#pragma once
+// The pair-force stage of one block (force_blocks.h): every listed pair of the block's grains
+// once, Newton's third law inside the block, the cross buffer for partners in later blocks.
+// A function of plain locals: through the step's references every store to a force could
+// alias a constant (both are doubles), and the compiler would reload them all per contact.
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#include "contact_law.h"
+#include "silodem/engine/vec3.h"
+
+namespace silodem {
+
+struct PairKernelData {
+  const int32_t* off;
+  const int32_t* partner;
+  Vec3* shear;
+  const int32_t* crossBegin;
+  const int32_t* crossSlot;
+  Vec3* crossF;
+  Vec3* crossT;
+  const Vec3* pos;
+  const Vec3* vel;
+  const Vec3* omega;
+  Vec3* force;
+  Vec3* torque;
+  const double* rad;
+  const double* invMass;
+  const double* mass;
+  int nMob;  // slots [0, nMob) are mobile
+  Vec3 g;
+  double mu;
+  LawConstants lc;
+  double uRadius, uMass, uInvMass;  // the constants when all grains are alike (U)
+};
+
+// PF: pair friction; Rot: torques kept; U: grain properties are the constants.
+template <NormalLaw L, bool PF, bool Rot, bool U>
+inline void pairForces(const PairKernelData& kd, int b0, int b1) {
+  const int32_t* __restrict off = kd.off;
+  const int32_t* __restrict partner = kd.partner;
+  Vec3* __restrict shear = kd.shear;
+  const int32_t* __restrict crossBegin = kd.crossBegin;
+  const int32_t* __restrict crossSlot = kd.crossSlot;
+  Vec3* __restrict crossF = kd.crossF;
+  Vec3* __restrict crossT = kd.crossT;
+  const Vec3* __restrict pos = kd.pos;
+  const Vec3* __restrict vel = kd.vel;
+  const Vec3* __restrict omega = kd.omega;
+  Vec3* __restrict force = kd.force;
+  Vec3* __restrict torque = kd.torque;
+  const double* __restrict rad = kd.rad;
+  const double* __restrict invMass = kd.invMass;
+  const double* __restrict mass = kd.mass;
+  const int nMob = kd.nMob;
+  const Vec3 g = kd.g;
+  const double mu = kd.mu;
+  const LawConstants lc = kd.lc;
+  const double uR = kd.uRadius, uM = kd.uMass, uIM = kd.uInvMass;
+  // The same values the arrays hold, combined by the same operations: both paths give the
+  // same bits.
+  const double rsU = uR + uR;
+  const double meffMobile = 1.0 / (uIM + uIM), meffBase = 1.0 / (uIM + 0.0);
+  auto radiusOf = [=](int k) { if constexpr (U) return uR; else return rad[k]; };
+  auto invMassOf = [=](int k) { if constexpr (U) return k < nMob ? uIM : 0.0; else return invMass[k]; };
+  auto massOf = [=](int k) { if constexpr (U) return uM; else return mass[k]; };
+  for (int k = b0; k < b1; ++k) {
+    force[k] = k < nMob ? massOf(k) * g : Vec3{};
+    if constexpr (Rot) torque[k] = {};
+  }
+  for (int i = b0; i < b1; ++i) {
+    const Vec3 ri = pos[i], vi = vel[i], wi = omega[i];
+    const double ai = radiusOf(i);
+    const double imi = invMassOf(i);
+    Vec3 Fi{}, Ti{};
+    const int split = crossBegin[i], eEnd = off[i + 1];
+    Vec3* __restrict cf = crossF + (crossSlot[i] - split);
+    Vec3* __restrict ct = PF ? crossT + (crossSlot[i] - split) : nullptr;
+    // One entry; Local (a compile-time flag): the partner is in this block. Two loops, since
+    // a block's entries come first in each run, so the loop body has no test for it.
+    auto entry = [&](int e, auto localTag) {
+      constexpr bool Local = decltype(localTag)::value;
+      const int j = partner[e];
+      const Vec3 d = ri - pos[j];
+      const double r2 = norm2(d);
+      const double aj = radiusOf(j);
+      const double rs = U ? rsU : ai + aj;
+      if (r2 >= rs * rs) {
+        if constexpr (PF) shear[e] = {};
+        if constexpr (!Local) {
+          cf[e] = {};
+          if constexpr (PF) ct[e] = {};
+        }
+        return;
+      }
+      const double r = std::sqrt(r2);
+      const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
+      Vec3 vrel = vi - vel[j];
+      // The rotational part of the surface velocity is tangential: only friction sees it.
+      if constexpr (PF) vrel -= cross(ai * wi + aj * omega[j], nrm);
+      double meff;
+      if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
+      else meff = 1.0 / (imi + invMass[j]);
+      Vec3 dummy{};
+      const ContactResult c =
+          contactForce<L, PF, true>(rs - r, nrm, vrel, meff, mu, lc, PF ? shear[e] : dummy);
+      Fi += c.force;
+      if constexpr (PF) Ti -= ai * c.nxFt;
+      if constexpr (Local) {
+        force[j] -= c.force;
+        if constexpr (PF) torque[j] -= aj * c.nxFt;
+      } else {
+        cf[e] = c.force;
+        if constexpr (PF) ct[e] = c.nxFt;
+      }
+    };
+    for (int e = off[i]; e < split; ++e) entry(e, std::true_type{});
+    for (int e = split; e < eEnd; ++e) entry(e, std::false_type{});
+    force[i] += Fi;
+    if constexpr (Rot) torque[i] += Ti;
+  }
+}
+
+}  // namespace silodem
