@@ -7,8 +7,8 @@ using silodem::TeamChooser;
 
 namespace {
 
-// Runs `chunks` chunks of 200 steps (a probe: 50), each taking `perStep(team)` seconds a step;
-// returns the fraction of chunks run on one thread.
+// Runs `chunks` chunks of 200 steps (a probe: 50), each taking `perStep(team)` units of 0.1 ms
+// a step (a few thousand grains); returns the fraction of chunks run on one thread.
 template <class Cost>
 double runChunks(TeamChooser& c, int chunks, Cost perStep) {
   int onOne = 0;
@@ -16,7 +16,7 @@ double runChunks(TeamChooser& c, int chunks, Cost perStep) {
     int64_t steps = 200;
     const int team = c.next(&steps);
     onOne += team == 1;
-    c.record(team, steps, steps * perStep(team));
+    c.record(team, steps, 1e-4 * steps * perStep(team));
   }
   return static_cast<double>(onOne) / chunks;
 }
@@ -51,7 +51,7 @@ TEST(TeamChooser, SmallGainsOrShortChunksDoNotSwitch) {
     int64_t steps = 10;
     const int team = c.next(&steps);
     EXPECT_EQ(team, 2);  // no probes on chunks too short to time
-    c.record(team, steps, steps * (team == 2 ? 6.0 : 1.0));
+    c.record(team, steps, 1e-4 * steps * (team == 2 ? 6.0 : 1.0));
   }
   EXPECT_EQ(c.active(), 2);
 }
@@ -61,4 +61,21 @@ TEST(TeamChooser, FixedTeamNeverSwitches) {
   c.reset(3, false);
   runChunks(c, 1000, [](int team) { return team == 3 ? 6.0 : 1.0; });
   EXPECT_EQ(c.active(), 3);
+}
+
+// A large scene: a chunk of 200 steps takes 2 s on two threads. Probes still come at least
+// every 30 s of stepping, not every 256 chunks (over eight minutes).
+TEST(TeamChooser, LongChunksStillProbeEveryHalfMinute) {
+  TeamChooser c;
+  c.reset(2, true);
+  int probes = 0;
+  for (int k = 0; k < 600; ++k) {  // 20 minutes of stepping
+    int64_t steps = 200;
+    const int team = c.next(&steps);
+    probes += team == 1;
+    c.record(team, steps, steps * (team == 2 ? 0.01 : 0.018));
+  }
+  EXPECT_EQ(c.active(), 2);
+  EXPECT_GE(probes, 35);  // one at least every 15 chunks (30 s)
+  EXPECT_LE(probes, 50);
 }

@@ -5,6 +5,8 @@
 // change at any time, so it is chosen by measurement: the step keeps timing its chunks, now
 // and then runs a short probe (kProbeSteps) on the other team size (all allowed threads, or
 // one), and switches when that is clearly faster. The first probe comes after two chunks;
+// then at least every kMaxProbeSeconds of stepping, so that a large scene, whose chunks take
+// long, does not stay for minutes on the wrong team after the load has changed;
 // each probe that loses makes the next four times rarer (down to one in kMaxProbeEvery chunks: a fraction of
 // a percent of the steps), a probe that wins resets the interval.
 #include <algorithm>
@@ -18,6 +20,7 @@ class TeamChooser {
   static constexpr int64_t kMinChunk = 40;    // steps; shorter chunks time too noisily
   static constexpr int64_t kProbeSteps = 50;  // steps a probe runs
   static constexpr double kSwitchBelow = 0.9;  // the other team must take < 90 % of the time
+  static constexpr double kMaxProbeSeconds = 30;  // of stepping between probes, at most
 
   void reset(int allowed, bool adaptive) {
     allowed_ = std::max(1, allowed);
@@ -25,12 +28,14 @@ class TeamChooser {
     active_ = allowed_;
     perStep_ = 0;
     sinceProbe_ = 0;
+    secondsSinceProbe_ = 0;
     probeEvery_ = kFirstProbe;
     probing_ = false;
   }
   // The team for the next `*steps` steps (the rest of a chunk); a probe shortens *steps.
   int next(int64_t* steps) {
-    probing_ = adaptive_ && allowed_ > 1 && *steps >= kMinChunk && perStep_ > 0 && sinceProbe_ >= probeEvery_;
+    probing_ = adaptive_ && allowed_ > 1 && *steps >= kMinChunk && perStep_ > 0 &&
+               (sinceProbe_ >= probeEvery_ || secondsSinceProbe_ >= kMaxProbeSeconds);
     if (!probing_) return active_;
     *steps = std::min(*steps, kProbeSteps);
     return other();
@@ -42,6 +47,7 @@ class TeamChooser {
     if (probing_ && team != active_) {
       probing_ = false;
       sinceProbe_ = 0;
+      secondsSinceProbe_ = 0;
       if (perStep < kSwitchBelow * perStep_) {
         active_ = team;
         perStep_ = perStep;
@@ -53,6 +59,7 @@ class TeamChooser {
     }
     perStep_ = perStep_ == 0 ? perStep : 0.7 * perStep_ + 0.3 * perStep;
     ++sinceProbe_;
+    secondsSinceProbe_ += seconds;
   }
   int active() const { return active_; }
 
@@ -61,6 +68,7 @@ class TeamChooser {
   int allowed_ = 1, active_ = 1;
   bool adaptive_ = true, probing_ = false;
   double perStep_ = 0;  // seconds a step on the active team, smoothed
+  double secondsSinceProbe_ = 0;
   int sinceProbe_ = 0, probeEvery_ = kFirstProbe;
 };
 
