@@ -7,6 +7,7 @@
 
 #include "silodem/engine/simulation.h"
 #include "silodem/studies/scenes.h"
+#include "silodem/studies/state_file.h"
 
 using namespace silodem;
 
@@ -48,17 +49,12 @@ TEST(Threads, SwitchingThreadCountMidRunChangesNothing) {
 
 namespace {
 
-// FNV-1a over the bits of the trajectory's end state.
+// The checksum of state files over the bits of the trajectory's end state.
 uint64_t stateHash(const Simulation& sim) {
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const std::vector<Vec3>& v) {
-    const auto* b = reinterpret_cast<const unsigned char*>(v.data());
-    for (size_t k = 0; k < v.size() * sizeof(Vec3); ++k) { h ^= b[k]; h *= 1099511628211ull; }
-  };
-  mix(sim.particles().pos);
-  mix(sim.particles().vel);
-  mix(sim.particles().omega);
-  return h;
+  std::string bytes;
+  for (const std::vector<Vec3>* v : {&sim.particles().pos, &sim.particles().vel, &sim.particles().omega})
+    bytes.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(Vec3));
+  return studies::stateChecksum(bytes.data(), bytes.size());
 }
 
 }  // namespace

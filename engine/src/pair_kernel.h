@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "contact_law.h"
+#include "grain_properties.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -25,14 +26,10 @@ struct PairKernelData {
   const Vec3* omega;
   Vec3* force;
   Vec3* torque;
-  const double* rad;
-  const double* invMass;
-  const double* mass;
-  int nMob;  // slots [0, nMob) are mobile
+  GrainProperties grains;
   Vec3 g;
   double mu;
   LawConstants lc;
-  double uRadius, uMass, uInvMass;  // the constants when all grains are alike (U)
 };
 
 // PF: pair friction; Rot: torques kept; U: grain properties are the constants.
@@ -50,29 +47,22 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
   const Vec3* __restrict omega = kd.omega;
   Vec3* __restrict force = kd.force;
   Vec3* __restrict torque = kd.torque;
-  const double* __restrict rad = kd.rad;
-  const double* __restrict invMass = kd.invMass;
-  const double* __restrict mass = kd.mass;
-  const int nMob = kd.nMob;
+  const GrainProperties gp = kd.grains;
+  const int nMob = gp.nMobile;
   const Vec3 g = kd.g;
   const double mu = kd.mu;
   const LawConstants lc = kd.lc;
-  const double uR = kd.uRadius, uM = kd.uMass, uIM = kd.uInvMass;
-  // The same values the arrays hold, combined by the same operations: both paths give the
-  // same bits.
-  const double rsU = uR + uR;
-  const double meffMobile = 1.0 / (uIM + uIM), meffBase = 1.0 / (uIM + 0.0);
-  auto radiusOf = [=](int k) { if constexpr (U) return uR; else return rad[k]; };
-  auto invMassOf = [=](int k) { if constexpr (U) return k < nMob ? uIM : 0.0; else return invMass[k]; };
-  auto massOf = [=](int k) { if constexpr (U) return uM; else return mass[k]; };
+  // Combined by the operations of the per-grain path: both paths give the same bits.
+  const double rsU = gp.uRadius + gp.uRadius;
+  const double meffMobile = 1.0 / (gp.uInvMass + gp.uInvMass), meffBase = 1.0 / (gp.uInvMass + 0.0);
   for (int k = b0; k < b1; ++k) {
-    force[k] = k < nMob ? massOf(k) * g : Vec3{};
+    force[k] = k < nMob ? gp.massOf<U>(k) * g : Vec3{};
     if constexpr (Rot) torque[k] = {};
   }
   for (int i = b0; i < b1; ++i) {
     const Vec3 ri = pos[i], vi = vel[i], wi = omega[i];
-    const double ai = radiusOf(i);
-    const double imi = invMassOf(i);
+    const double ai = gp.radiusOf<U>(i);
+    const double imi = gp.invMassOf<U>(i);
     Vec3 Fi{}, Ti{};
     const int split = crossBegin[i], eEnd = off[i + 1];
     Vec3* __restrict cf = crossF + (crossSlot[i] - split);
@@ -84,7 +74,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       const int j = partner[e];
       const Vec3 d = ri - pos[j];
       const double r2 = norm2(d);
-      const double aj = radiusOf(j);
+      const double aj = gp.radiusOf<U>(j);
       const double rs = U ? rsU : ai + aj;
       if (r2 >= rs * rs) {
         if constexpr (PF) shear[e] = {};
@@ -101,7 +91,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       if constexpr (PF) vrel -= cross(ai * wi + aj * omega[j], nrm);
       double meff;
       if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
-      else meff = 1.0 / (imi + invMass[j]);
+      else meff = 1.0 / (imi + gp.invMass[j]);
       Vec3 dummy{};
       const ContactResult c =
           contactForce<L, PF, true>(rs - r, nrm, vrel, meff, mu, lc, PF ? shear[e] : dummy);

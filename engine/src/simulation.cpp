@@ -88,7 +88,9 @@ struct Simulation::Impl {
   std::vector<int32_t> newIndex_;
   SpringSeeds seeds_;
 
-  struct RunResult { int64_t completed = 0; bool needRebuild = false; };
+  // Steps completed; whether the run stopped (after a drift) for a list build, and if so
+  // whether a grain moved half the skin (else the build only renumbers).
+  struct RunResult { int64_t completed = 0; bool needRebuild = false; bool moved = false; };
   using RunFn = RunResult (*)(Impl&, int64_t, bool);
   RunFn runFn = nullptr;
 
@@ -96,7 +98,6 @@ struct Simulation::Impl {
   void classify();
   void ensureSizes();
   void rebuild(bool reorder, bool fromNow);
-  double maxDisplacement2() const;
   void reorderParticles();
   void findWallCandidates();
   TeamChooser teams;
@@ -253,13 +254,6 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   pubStale = true;
 }
 
-double Simulation::Impl::maxDisplacement2() const {
-  double m = 0;
-  if (list.buildPos.size() != p.size()) return std::numeric_limits<double>::infinity();
-  for (int i = 0; i < nMobile; ++i) m = std::max(m, norm2(p.pos[i] - list.buildPos[i]));
-  return m;
-}
-
 template <NormalLaw L, bool PF, bool WF, bool Update>
 inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Vec3& F, Vec3& T,
                                            ContactRecord* rec, int* nrec) {
@@ -336,36 +330,24 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const LawConstants lc = s.lc;
   // Raw restrict pointers: the stores below cannot then alias the particle arrays, so the
   // compiler keeps array bases and per-particle values in registers across the inner loops.
-  const int32_t* __restrict off = s.list.offsets.data();
-  const int32_t* __restrict partner = s.list.partner.data();
-  Vec3* __restrict shear = PF ? s.list.shear.data() : nullptr;
-  const int32_t* __restrict crossBegin = s.blocks.crossBegin.data();
-  const int32_t* __restrict crossSlot = s.blocks.crossSlot.data();
   const int32_t* __restrict revOff = s.blocks.revOffsets.data();
   const int32_t* __restrict revSlots = s.blocks.revSlots.data();
-  Vec3* __restrict crossF = s.blocks.crossF.data();
-  Vec3* __restrict crossT = PF ? s.blocks.crossT.data() : nullptr;
+  const Vec3* __restrict crossF = s.blocks.crossF.data();
+  const Vec3* __restrict crossT = PF ? s.blocks.crossT.data() : nullptr;
   Vec3* __restrict pos = p.pos.data();
   Vec3* __restrict vel = p.vel.data();
   Vec3* __restrict omega = p.omega.data();
   Vec3* __restrict force = p.force.data();
   Vec3* __restrict torque = p.torque.data();
   const Vec3* __restrict buildPos = s.list.buildPos.data();
-  const double* __restrict rad = p.radius.data();
-  const double* __restrict invMass = p.invMass.data();
-  const double* __restrict invInertia = p.invInertia.data();
-  const double* __restrict mass = p.mass.data();
   const int32_t* __restrict cand = s.wallCand.data();
   const uint8_t* __restrict wallFlags = s.wallFlags.data();
   double* threadMax = s.threadMax.data();
-  // Grain properties: constants when every grain is alike (the same values the arrays hold,
-  // combined by the same operations, so both paths give the same bits).
-  auto radiusOf = [&](int k) { if constexpr (U) return s.uRadius; else return rad[k]; };
-  auto invMassOf = [&](int k) { if constexpr (U) return k < nMob ? s.uInvMass : 0.0; else return invMass[k]; };
-  auto invInertiaOf = [&](int k) { if constexpr (U) return s.uInvInertia; else return invInertia[k]; };
-
-  PairKernelData kd{off, partner, shear, crossBegin, crossSlot, crossF, crossT, pos, vel, omega, force, torque,
-                    rad, invMass, mass, nMob, g, mu, lc, s.uRadius, s.uMass, s.uInvMass};
+  const GrainProperties gp{p.radius.data(), p.invMass.data(), p.invInertia.data(), p.mass.data(), nMob,
+                           s.uRadius,       s.uMass,          s.uInvMass,          s.uInvInertia};
+  const PairKernelData kd{s.list.offsets.data(), s.list.partner.data(), PF ? s.list.shear.data() : nullptr,
+                          s.blocks.crossBegin.data(), s.blocks.crossSlot.data(), s.blocks.crossF.data(),
+                          PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque, gp, g, mu, lc};
   auto pairBlock = [&kd](int b0, int b1) { pairForces<L, PF, Rot, U>(kd, b0, b1); };
 
   RunResult result;
@@ -387,15 +369,15 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     };
     bool atForces = startAtForces;
     int64_t k = 0;
-    bool rebuild = false;
+    bool rebuild = false, moved = false;
     for (;;) {
       if (!atForces) {
         if (k == maxSteps) break;
         double md = 0;
         for (int i = m0; i < m1; ++i) {
-          vel[i] += (half * invMassOf(i)) * force[i];
+          vel[i] += (half * gp.invMassOf<U>(i)) * force[i];
           pos[i] += dt * vel[i];
-          if constexpr (Rot) omega[i] += (half * invInertiaOf(i)) * torque[i];
+          if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * torque[i];
           md = std::max(md, norm2(pos[i] - buildPos[i]));
         }
         threadMax[tid * kPad] = md;
@@ -405,7 +387,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         double maxDisp2 = 0;
         for (int q = 0; q < T; ++q) maxDisp2 = std::max(maxDisp2, threadMax[q * kPad]);
         sc.lap(s.times.drift);
-        if (forced || maxDisp2 > halfSkin2 || reorderDue(stepsDone)) { rebuild = true; break; }
+        moved = forced || maxDisp2 > halfSkin2;
+        if (moved || reorderDue(stepsDone)) { rebuild = true; break; }
       }
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
@@ -423,15 +406,15 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       for (int i = r0; i < r1; ++i) {
         Vec3 F = force[i], Tq{};
         if constexpr (Rot) Tq = torque[i];
-        const double ai = radiusOf(i);
+        const double ai = gp.radiusOf<U>(i);
         for (int q = revOff[i]; q < revOff[i + 1]; ++q) {
           const int slot = revSlots[q];
           F -= crossF[slot];
           if constexpr (PF) Tq -= ai * crossT[slot];
         }
         if (i < nMob) {
-          vel[i] += (half * invMassOf(i)) * F;
-          if constexpr (Rot) omega[i] += (half * invInertiaOf(i)) * Tq;
+          vel[i] += (half * gp.invMassOf<U>(i)) * F;
+          if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * Tq;
         }
         force[i] = F;
         if constexpr (Rot) torque[i] = Tq;
@@ -442,7 +425,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     if (tid == 0) {
       s.time = t;
       s.steps = stepsDone;
-      result = {k, rebuild};
+      result = {k, rebuild, moved};
     }
   };
   if (T <= 1) {
@@ -505,11 +488,7 @@ bool Simulation::Impl::check(NumericalError* err) const {
 
 const ParticleArrays& Simulation::Impl::outside() const {
   if (!pubStale) return pub;
-  const size_t n = p.size();
-  auto out = [&](const auto& in, auto& to) {
-    to.resize(n);
-    for (size_t k = 0; k < n; ++k) to[order[k]] = in[k];
-  };
+  auto out = [&](const auto& in, auto& to) { scatterBy(in, order, to); };
   out(p.pos, pub.pos); out(p.vel, pub.vel); out(p.omega, pub.omega); out(p.force, pub.force);
   out(p.torque, pub.torque); out(p.radius, pub.radius); out(p.invMass, pub.invMass);
   out(p.invInertia, pub.invInertia); out(p.immobile, pub.immobile); out(p.mass, pub.mass);
@@ -587,8 +566,7 @@ bool Simulation::step(int64_t n, NumericalError* error) {
         atForces = r.needRebuild;
         if (r.needRebuild) {
           StageClock sc(s.timing);
-          const double h = 0.5 * s.cfg.skin;
-          s.rebuild(Impl::reorderDue(s.steps), s.cfg.forceRebuildEveryStep || s.maxDisplacement2() > h * h);
+          s.rebuild(Impl::reorderDue(s.steps), r.moved);
           sc.lap(s.times.rebuild);
           ++s.times.rebuilds;
         }
@@ -753,9 +731,8 @@ EngineState Simulation::saveState() const {
   st.particles = s.outside();
   st.order = s.order;
   auto outsideOrder = [&](const std::vector<Vec3>& in) {
-    std::vector<Vec3> to(in.size() == n ? n : 0);
-    if (!to.empty())
-      for (size_t k = 0; k < n; ++k) to[s.order[k]] = in[k];
+    std::vector<Vec3> to;
+    scatterBy(in, s.order, to);
     return to;
   };
   st.time = s.time;
@@ -803,11 +780,7 @@ void Simulation::loadState(const EngineState& st) {
   bool reorder = false;
   for (size_t k = 0; k < n; ++k)
     if ((k < mobile) != (q.immobile[order[k]] == 0)) { reorder = true; break; }
-  auto inside = [&](const auto& in, auto& to) {
-    to.resize(in.size());
-    if (in.size() == n)
-      for (size_t k = 0; k < n; ++k) to[k] = in[order[k]];
-  };
+  auto inside = [&](const auto& in, auto& to) { gatherBy(in, order, to); };
   ParticleArrays& p = s.p;
   inside(q.pos, p.pos); inside(q.vel, p.vel); inside(q.omega, p.omega); inside(q.force, p.force);
   inside(q.torque, p.torque); inside(q.radius, p.radius); inside(q.invMass, p.invMass);

@@ -14,12 +14,25 @@ namespace silodem {
 std::vector<int32_t> spatialOrder(const std::vector<Vec3>& pos, const std::vector<uint8_t>& immobile,
                                   double cellSize);
 
-// Applies perm to an array (v'[k] = v[perm[k]]); arrays of another length are left alone.
+// out[k] = in[perm[k]]: into the order perm describes. out is left empty if the sizes differ.
+template <class T>
+void gatherBy(const std::vector<T>& in, const std::vector<int32_t>& perm, std::vector<T>& out) {
+  out.resize(in.size() == perm.size() ? perm.size() : 0);
+  for (size_t k = 0; k < out.size(); ++k) out[k] = in[perm[k]];
+}
+
+// out[perm[k]] = in[k]: back from that order. out is left empty if the sizes differ.
+template <class T>
+void scatterBy(const std::vector<T>& in, const std::vector<int32_t>& perm, std::vector<T>& out) {
+  out.resize(in.size() == perm.size() ? perm.size() : 0);
+  for (size_t k = 0; k < out.size(); ++k) out[perm[k]] = in[k];
+}
+
+// Applies perm to an array in place (v'[k] = v[perm[k]]); arrays of another length are left alone.
 template <class T>
 void permute(std::vector<T>& v, const std::vector<int32_t>& perm, std::vector<T>& scratch) {
   if (v.size() != perm.size()) return;
-  scratch.resize(v.size());
-  for (size_t k = 0; k < perm.size(); ++k) scratch[k] = v[perm[k]];
+  gatherBy(v, perm, scratch);
   v.swap(scratch);
 }
 
