@@ -466,7 +466,8 @@ TEST(CliResume, InterruptedRunsEndExactlyAsTheUninterruptedOne) {
       EXPECT_EQ(r.code, 2) << r.err;
       EXPECT_NE(r.err.find("another silodem process"), std::string::npos) << r.err;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // A moment into the pour: the whole tiny run takes under half a second.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_TRUE(p.running()) << "the run ended before it could be stopped";
     p.signal(sig);
     const Outcome t = p.wait(120);
