@@ -1,5 +1,6 @@
 # silodem_render: figures and report.html from saved study results (result.json + CSVs),
-# drawn off-screen with VTK on Mesa's OSMesa. Reads files only: no engine/ or studies/ headers.
+# drawn off-screen with VTK on Mesa's OSMesa. Reads files only: of studies/ it uses the typed
+# results (silodem_results) and nothing else; no engine/ headers.
 # How the off-screen route works and why each piece below is needed: docs/rendering.md.
 
 find_package(VTK 9 REQUIRED COMPONENTS
@@ -49,7 +50,7 @@ target_include_directories(silodem_render PUBLIC include PRIVATE src)
 # (which VTK::opengl brings in next). With libGL first every image is black.
 target_link_libraries(silodem_render
   PUBLIC PkgConfig::OSMESA ${VTK_LIBRARIES}
-  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  PRIVATE silodem_results nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(silodem_render PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
 # Registers VTK's factory overrides (OpenGL2 classes, the 2D context device) from these sources;
 # without it a static library fails at run time ("no override found for vtkContextDevice2D").

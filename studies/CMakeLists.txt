@@ -1,3 +1,13 @@
+# silodem_results: the typed results (snapshot, wall run, sweep summary, tradeoff) and their one
+# JSON form. Depends on nlohmann_json only, so render can read results without engine/ or the
+# rest of studies/: render links this and nothing else of studies.
+add_library(silodem_results STATIC
+  src/json_units.cpp
+)
+target_include_directories(silodem_results PUBLIC include)
+target_link_libraries(silodem_results PUBLIC nlohmann_json::nlohmann_json)
+target_compile_options(silodem_results PRIVATE -Wall -Wextra)
+
 add_library(silodem_studies
   src/scenes.cpp
   src/fits.cpp
@@ -5,7 +15,6 @@ add_library(silodem_studies
   src/atomic_file.cpp
   src/state_file.cpp
   src/checkpoint.cpp
-  src/json_units.cpp
   src/snapshot.cpp
   src/pour.cpp
   src/wall_run.cpp
@@ -21,5 +30,5 @@ foreach(f config_io presets)
   endif()
 endforeach()
 target_include_directories(silodem_studies PUBLIC include PRIVATE src)
-target_link_libraries(silodem_studies PUBLIC silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(silodem_studies PUBLIC silodem_results silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(silodem_studies PRIVATE -Wall -Wextra)
