@@ -242,7 +242,7 @@ int runCommand(const RunOptions& o) {
   so.outDir = outDir;
   so.packingCache = (fs::absolute(outDir).parent_path() / "packings").string();
   so.control.progressInterval = rc.config.progress_interval;
-  return finishStudy([&](studies::StudyOptions& opt) { studies::runStudy(rc.config, rc.json, opt); }, so,
+  return finishStudy([&](studies::StudyOptions& opt) { studies::runStudy(rc.config, opt); }, so,
                      o.study, o.render, o.quiet);
 }
 

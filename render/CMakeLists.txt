@@ -38,7 +38,6 @@ add_library(silodem_render STATIC
   src/png_output.cpp
   src/report_html.cpp
   src/snapshot_csv.cpp
-  src/stress_fits.cpp
   src/study_renderer.cpp
   src/study_result.cpp
   src/text_style.cpp

@@ -3,6 +3,10 @@
 # rest of studies/: render links this and nothing else of studies.
 add_library(silodem_results STATIC
   src/json_units.cpp
+  src/results/snapshot_result.cpp
+  src/results/stress_laws.cpp
+  src/results/study_result.cpp
+  src/results/wall_run_result.cpp
 )
 target_include_directories(silodem_results PUBLIC include)
 target_link_libraries(silodem_results PUBLIC nlohmann_json::nlohmann_json)

@@ -109,7 +109,7 @@ class TinySweeps : public ::testing::Test {
     o.outDir = (cache_ / study).string();
     o.packingCache = cache_.string();
     o.provenance = {"test", "test", "test"};
-    return runStudy(rc.config, rc.json, o);
+    return runStudy(rc.config, o);
   }
   static void checkSchema(const nlohmann::json& r) {
     const nlohmann::json schema =

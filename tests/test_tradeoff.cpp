@@ -63,7 +63,7 @@ class TradeoffGrid : public ::testing::Test {
     StudyOptions o;
     o.outDir = (*dir_ / "out").string();
     o.packingCache = (*dir_ / "packings").string();
-    result_ = new json(runStudy(c, toJson(c), o));
+    result_ = new json(runStudy(c, o));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -152,7 +152,7 @@ TEST_F(TradeoffGrid, StoppedBetweenRunsAndResumedEndsTheSame) {
     if (!fs::exists(resultPath)) return false;
     return json::parse(readFile(resultPath)).at("runs").size() >= 2;
   };
-  EXPECT_THROW(runStudy(c, toJson(c), o), StopRequested);
+  EXPECT_THROW(runStudy(c, o), StopRequested);
   const json partial = json::parse(readFile(resultPath));
   EXPECT_FALSE(partial.at("complete"));
   ASSERT_GE(partial.at("runs").size(), 2u);

@@ -15,7 +15,7 @@
 #include "silodem/render/offscreen_context.h"
 #include "silodem/render/particle_figure.h"
 #include "silodem/render/render_error.h"
-#include "silodem/render/stress_fits.h"
+#include "silodem/studies/results/stress_laws.h"
 #include "snapshot_csv.h"
 #include "study_result.h"
 #include "text_style.h"
@@ -29,6 +29,13 @@ namespace silodem::render {
 namespace {
 
 using namespace detail;
+using studies::DisplacementResult;
+using studies::FitResult;
+using studies::RunSummary;
+using studies::SeriesResult;
+using studies::SnapshotResult;
+using studies::WallRunResult;
+using Snapshot = studies::SnapshotResult;
 
 // ---- small formatting helpers -------------------------------------------------------------
 
@@ -59,31 +66,18 @@ const std::string kStressUnit = sym("mg/d\u00b2", "mg/d^2");
 // "t = 500 tau, wall +5 d", or empty when the snapshot has neither.
 std::string snapshotWhen(const Snapshot& s) {
   std::string out;
-  if (std::isfinite(s.time.value)) out += "t = " + fmt(s.time.value) + " " + kTau;
-  if (std::isfinite(s.wallDistance.value))
-    out += (out.empty() ? "" : ", ") + std::string("wall ") + signedFmt(s.wallDistance.value) + " d";
+  if (std::isfinite(s.time)) out += "t = " + fmt(s.time) + " " + kTau;
+  if (std::isfinite(s.wallDistance))
+    out += (out.empty() ? "" : ", ") + std::string("wall ") + signedFmt(s.wallDistance) + " d";
   return out;
 }
 
-// A selection object as "key = value unit, ..." (quantities, numbers, strings, booleans).
-std::string describeSelection(const json& j) {
-  if (!j.is_object()) return {};
+// Which grains a displacement statistic covers, in words.
+std::string describeSelection(const DisplacementResult& d) {
   std::string out;
-  for (const auto& [k, v] : j.items()) {
-    std::string value;
-    if (std::isfinite(number(v)))
-      value = fmt(number(v)) + (v.is_object() && v.value("unit", std::string()) != "1" && !v.value("unit", std::string()).empty()
-                                    ? " " + v.value("unit", std::string())
-                                    : "");
-    else if (v.is_string())
-      value = v.get<std::string>();
-    else if (v.is_boolean())
-      value = v.get<bool>() ? "yes" : "no";
-    else
-      continue;
-    out += (out.empty() ? "" : ", ") + k + " = " + value;
-  }
-  return out;
+  if (std::isfinite(d.zInitialMin)) out += "z_initial_min = " + fmt(d.zInitialMin) + " d, ";
+  if (std::isfinite(d.zInitialMax)) out += "z_initial_max = " + fmt(d.zInitialMax) + " d, ";
+  return out + "particles = " + std::to_string(d.particles);
 }
 
 std::string snapshotPanelLabel(const Snapshot& s) {
@@ -118,6 +112,8 @@ Rgb orderedColour(std::size_t i, std::size_t n) {
   return Rgb{mix(0), mix(1), mix(2)};
 }
 
+std::vector<double> asDoubles(const std::vector<int64_t>& counts) { return {counts.begin(), counts.end()}; }
+
 bool anyFinitePoint(const std::vector<Curve>& curves) {
   for (const Curve& c : curves)
     for (std::size_t i = 0; i < std::min(c.x.size(), c.y.size()); ++i)
@@ -133,14 +129,14 @@ class StudyFigures {
       : dir_(dir), figures_(dir / "figures"), opt_(opt) {}
 
   std::vector<fs::path> run(const json& result) {
-    result_ = studyResultFrom(result);
+    result_ = studyResultFrom(result, dir_ / "result.json");
     std::error_code ec;
     fs::create_directories(figures_, ec);
     if (ec) throw RenderError("cannot create " + figures_.string() + ": " + ec.message());
     chooseBands();
     findCylinderRadius();
 
-    if (result_.packing) packingFigures(*result_.packing);
+    if (result_.packing) packingFigures(result_.packing->snapshot);
     for (std::size_t i = 0; i < result_.runs.size(); ++i) runFigures(result_.runs[i], i);
     sweepFigures();
     if (result_.runs.empty() && result_.study != "pour") note("the result has no runs");
@@ -196,9 +192,9 @@ class StudyFigures {
     bands_ = opt_.bands;
     if (bands_.empty()) {
       // One band at 10-25 % of the initial packing's mobile height, like the paper's 5..15 d.
-      const Snapshot* first = result_.packing ? &*result_.packing : nullptr;
+      const Snapshot* first = result_.packing ? &result_.packing->snapshot : nullptr;
       if (!first)
-        for (const Run& r : result_.runs)
+        for (const WallRunResult& r : result_.runs)
           if (!r.snapshots.empty()) {
             first = &r.snapshots.front();
             break;
@@ -329,7 +325,7 @@ class StudyFigures {
   // ---- stress profiles ----
 
   static double surfaceHeight(const Snapshot& s) {
-    if (std::isfinite(s.height.value)) return s.height.value;
+    if (std::isfinite(s.height)) return s.height;
     double top = -INFINITY;
     for (std::size_t i = 0; i < std::min(s.stress.z.size(), s.stress.sigmaZZ.size()); ++i)
       if (std::isfinite(s.stress.z[i]) && std::isfinite(s.stress.sigmaZZ[i])) top = std::max(top, s.stress.z[i]);
@@ -343,42 +339,41 @@ class StudyFigures {
   }
 
   // A fit curve on the snapshot's depth axis: the fit's own z0 may differ from the height.
-  static Curve fitCurve(const Fit& f, FitForm form, double z0, double maxDepth, const Rgb& colour) {
+  static Curve fitCurve(const FitResult& f, FitForm form, double z0, double maxDepth, const Rgb& colour) {
     Curve c;
     c.colour = colour;
     c.line = form == FitForm::VanelClement ? LineStyle::Dashed
              : form == FitForm::Reversed   ? LineStyle::DashDot
                                            : LineStyle::Dotted;
     c.lineWidth = 2.5f;
-    const double fz0 = std::isfinite(f.z0.value) ? f.z0.value : z0;
-    const double rho = f.rho.value, l = f.l.value, a = f.a.value;
+    const double fz0 = std::isfinite(f.z0) ? f.z0 : z0;
+    const double rho = f.rho, l = f.l, a = f.a;
     const int n = 200;
     for (int i = 0; i <= n; ++i) {
       const double depth = maxDepth * i / n;
       const double fitDepth = depth + (fz0 - z0);
-      const double s = form == FitForm::VanelClement ? vanelClementStress(fitDepth, rho, l, a)
-                       : form == FitForm::Reversed   ? reversedJanssenStress(fitDepth, rho, l)
-                                                     : janssenStress(fitDepth, rho, l);
+      // The fits are made with g = 1 (the unit of acceleration).
+      const double s = form == FitForm::VanelClement ? studies::vanelClementStress(fitDepth, rho, 1.0, a, l)
+                       : form == FitForm::Reversed   ? studies::reversedJanssenStress(fitDepth, rho, 1.0, l)
+                                                     : studies::janssenStress(fitDepth, rho, 1.0, l);
       c.x.push_back(depth);
       c.y.push_back(s);
     }
     return c;
   }
 
-  static std::string fitText(const Fit& f, FitForm form) {
+  static std::string fitText(const FitResult& f, FitForm form) {
     if (!f.ok) return std::string(fitName(form)) + " fit failed" + (f.reason.empty() ? "" : " (" + f.reason + ")");
-    std::string t = std::string(fitName(form)) + ": l = " + fmt(f.l.value) + " d";
-    if (form == FitForm::VanelClement) t += ", a = " + fmt(f.a.value) + " d";
-    t += ", " + kKappa + " = " + fmt(f.kappa.value);
+    std::string t = std::string(fitName(form)) + ": l = " + fmt(f.l) + " d";
+    if (form == FitForm::VanelClement) t += ", a = " + fmt(f.a) + " d";
+    t += ", " + kKappa + " = " + fmt(f.kappa);
     return t;
   }
 
-  // The reversed form is shown only where it describes the profile better than Janssen's (after
-  // a downward wall movement); elsewhere it is a poor fit nobody asked to see.
-  static bool reversedFitsBetter(const Snapshot& s) {
-    const Fit& r = s.janssenReversed;
-    if (!r.present || !r.ok) return false;
-    return !s.janssen.ok || !(s.janssen.rms.value <= r.rms.value);
+  // The reversed form is drawn only where the result names it the best fit (after a downward
+  // wall movement); elsewhere it is a poor fit nobody asked to see.
+  static bool drawn(const Snapshot& s, FitForm form) {
+    return form != FitForm::Reversed || s.bestFit == s.janssenReversed.model;
   }
 
   void stressFigure(const std::vector<const Snapshot*>& all, const std::string& file, const std::string& title,
@@ -411,11 +406,12 @@ class StudyFigures {
       }
       curves.push_back(data);
       for (const FitForm form : {FitForm::Janssen, FitForm::VanelClement, FitForm::Reversed}) {
-        const Fit& f = form == FitForm::VanelClement ? s.vanelClement
-                       : form == FitForm::Reversed   ? s.janssenReversed
-                                                     : s.janssen;
-        if (!f.present || (form == FitForm::Reversed && !reversedFitsBetter(s))) continue;
-        fitNotes += (fitNotes.empty() ? "" : "; ") + data.label + ": " + fitText(f, form);
+        const FitResult& f = form == FitForm::VanelClement ? s.vanelClement
+                             : form == FitForm::Reversed   ? s.janssenReversed
+                                                           : s.janssen;
+        if (!drawn(s, form)) continue;
+        fitNotes += (fitNotes.empty() ? "" : "; ") + data.label + ": " + fitText(f, form) +
+                    (s.bestFit == f.model ? " (best fit)" : "");
         if (!f.ok || maxDepth <= 0.0) continue;
         fits.push_back(fitCurve(f, form, z0, maxDepth, *data.colour));
         (form == FitForm::VanelClement ? anyVC : form == FitForm::Reversed ? anyReversed : anyJanssen) = true;
@@ -447,15 +443,18 @@ class StudyFigures {
 
   // ---- contact mobilisation ----
 
+  static bool hasZeta(const Snapshot& s) { return s.zeta.binEdges.size() >= 2; }
+
   void zetaFigure(const Snapshot& s, const std::string& file, const std::string& title, const std::string& section) {
-    if (!s.zeta.present || s.zeta.edges.size() < 2) {
+    if (!hasZeta(s)) {
       note(title + ": no zeta histograms");
       return;
     }
-    const Zeta& z = s.zeta;
-    std::vector<HistogramSeries> series{{"bulk", z.edges, z.bulk, paletteColour(0), LineStyle::Solid},
-                                        {"wall", z.edges, z.wall, paletteColour(1), LineStyle::Dashed},
-                                        {"wall top", z.edges, z.wallTop, paletteColour(2), LineStyle::DashDot}};
+    const studies::ZetaResult& z = s.zeta;
+    std::vector<HistogramSeries> series{
+        {"bulk", z.binEdges, asDoubles(z.bulk), paletteColour(0), LineStyle::Solid},
+        {"wall", z.binEdges, asDoubles(z.wall), paletteColour(1), LineStyle::Dashed},
+        {"wall top", z.binEdges, asDoubles(z.wallTop), paletteColour(2), LineStyle::DashDot}};
     HistogramOptions o;
     o.normalise = true;
     o.frame.title = title;
@@ -477,10 +476,10 @@ class StudyFigures {
     const std::string section = "Initial packing";
     particleFigures({&s}, "packing-", "Initial packing", "Initial packing", section);
     stressFigure({&s}, "packing-stress.png", "Vertical stress, initial packing", section);
-    if (s.zeta.present) zetaFigure(s, "packing-zeta.png", "Friction mobilisation, initial packing", section);
+    if (hasZeta(s)) zetaFigure(s, "packing-zeta.png", "Friction mobilisation, initial packing", section);
   }
 
-  void runFigures(const Run& r, std::size_t index) {
+  void runFigures(const WallRunResult& r, std::size_t index) {
     const std::string name = r.label.empty() ? "run " + std::to_string(index + 1) : r.label;
     const std::string prefix = "run" + std::to_string(index) + "-" + slug(r.label) + "-";
     const std::string section = "Run " + name;
@@ -490,16 +489,16 @@ class StudyFigures {
     particleFigures(snaps, prefix, name, "Packing during and after the wall movement, " + name, section);
     stressFigure(snaps, prefix + "stress.png", "Vertical stress, " + name, section);
     seriesFigures(r, prefix, name, section);
-    for (const Displacement& d : r.displacements) displacementFigures(d, prefix, name, section);
+    for (const DisplacementResult& d : r.displacements) displacementFigures(d, prefix, name, section);
 
     std::vector<std::string> wanted = opt_.zetaSnapshots;
     if (wanted.empty()) {
       for (const char* l : {"start", "stop", "relaxed"})
         for (const Snapshot& s : r.snapshots)
-          if (s.label == l && s.zeta.present) wanted.push_back(l);
+          if (s.label == l && hasZeta(s)) wanted.push_back(l);
       if (wanted.empty())
         for (const Snapshot& s : r.snapshots)
-          if (s.zeta.present) wanted.push_back(s.label);
+          if (hasZeta(s)) wanted.push_back(s.label);
     }
     for (const std::string& label : wanted)
       for (const Snapshot& s : r.snapshots)
@@ -509,7 +508,7 @@ class StudyFigures {
 
   // The series as two curves, wall moving and relaxation, when the phases are known (the
   // relaxation shares its first point with the end of the movement, so the curves join).
-  static std::vector<Curve> byPhase(const Series& se, const std::vector<double>& x, const std::vector<double>& y) {
+  static std::vector<Curve> byPhase(const SeriesResult& se, const std::vector<double>& x, const std::vector<double>& y) {
     const std::size_t n = std::min(x.size(), y.size());
     if (se.phase.size() < n) return {Curve{"along the run", x, y, paletteColour(0), LineStyle::Solid}};
     Curve move{"wall moving", {}, {}, paletteColour(0), LineStyle::Solid};
@@ -529,8 +528,8 @@ class StudyFigures {
     return out;
   }
 
-  void seriesFigures(const Run& r, const std::string& prefix, const std::string& name, const std::string& section) {
-    const Series& se = r.series;
+  void seriesFigures(const WallRunResult& r, const std::string& prefix, const std::string& name, const std::string& section) {
+    const SeriesResult& se = r.series;
     bool haveDistance = false;
     for (double v : se.wallDistance) haveDistance = haveDistance || std::isfinite(v);
     const std::vector<double>& x = haveDistance ? se.wallDistance : se.time;
@@ -539,7 +538,7 @@ class StudyFigures {
       const std::vector<double>& y;
       const char* file;
       std::string title, yLabel, caption;
-      Quantity Snapshot::*atSnapshot;
+      double Snapshot::*atSnapshot;
     };
     const std::vector<Plot> plots{
         {se.apparentMass, "apparent-mass.png", "Apparent mass, " + name, "apparent mass (1)",
@@ -555,8 +554,8 @@ class StudyFigures {
       std::vector<Curve> curves = byPhase(se, x, p.y);
       Curve marks{"snapshots", {}, {}, Rgb{40, 40, 40}, LineStyle::None, Marker::Circle};
       for (const Snapshot& s : r.snapshots) {
-        marks.x.push_back(haveDistance ? s.wallDistance.value : s.time.value);
-        marks.y.push_back((s.*p.atSnapshot).value);
+        marks.x.push_back(haveDistance ? s.wallDistance : s.time);
+        marks.y.push_back(s.*p.atSnapshot);
       }
       std::size_t finite = 0;
       for (std::size_t i = 0; i < std::min(x.size(), p.y.size()); ++i)
@@ -593,20 +592,20 @@ class StudyFigures {
     }
   }
 
-  void displacementFigures(const Displacement& d, const std::string& prefix, const std::string& name,
+  void displacementFigures(const DisplacementResult& d, const std::string& prefix, const std::string& name,
                            const std::string& section) {
     const std::string what = d.label.empty() ? "displacement" : d.label;
     const std::string span = (d.from.empty() && d.to.empty()) ? "" : " (" + d.from + kArrow + d.to + ")";
-    const std::string chosen = describeSelection(d.selection);
+    const std::string chosen = describeSelection(d);
     const std::string selection = chosen.empty() ? "" : " Particles selected by: " + chosen + ".";
     bool anyCount = false;
-    for (double c : d.histCounts) anyCount = anyCount || (std::isfinite(c) && c > 0);
-    if (d.histEdges.size() >= 2 && anyCount) {
+    for (int64_t c : d.histogramCounts) anyCount = anyCount || c > 0;
+    if (d.histogramEdges.size() >= 2 && anyCount) {
       HistogramOptions o;
       o.frame.title = kDeltaZ + " during " + what + span + ", " + name;
       o.frame.xLabel = kDeltaZ + " (d)";
       o.frame.yLabel = "particles (1)";
-      HistogramSeries h{what, d.histEdges, d.histCounts, paletteColour(what == "relaxation" ? 2 : 0)};
+      HistogramSeries h{what, d.histogramEdges, asDoubles(d.histogramCounts), paletteColour(what == "relaxation" ? 2 : 0)};
       figure(prefix + "dz-" + slug(what) + "-hist.png", section,
              "Histogram of the vertical displacement " + kDeltaZ + " of the particles during the " + what + span +
                  "." + selection,
@@ -622,7 +621,7 @@ class StudyFigures {
       o.frame.title = "Mean " + kDeltaZ + " during " + what + ", " + name;
       o.frame.xLabel = "r (d)";
       o.frame.yLabel = "initial z (d)";
-      o.colourBarLabel = "mean " + kDeltaZ + " (" + (d.unit.empty() ? "d" : d.unit) + ")";
+      o.colourBarLabel = "mean " + kDeltaZ + " (" + "d" + ")";
       o.colours = MapColours::Diverging;  // same meaning in every map: red up, white still, blue down
       GridMap m{d.rEdges, d.zEdges, d.meanDz};
       for (auto& row : m.values)  // keep NaN for empty bins, whatever the JSON had
@@ -641,11 +640,11 @@ class StudyFigures {
   void sweepFigures() {
     struct Point {
       double speed;
-      const SummaryRun* run;
+      const RunSummary* run;
     };
     std::vector<Point> up, down;
-    for (const SummaryRun& s : result_.summaryRuns) {
-      const double v = s.wallVelocity.value;
+    for (const RunSummary& s : result_.summaries) {
+      const double v = s.wallVelocity;
       if (!std::isfinite(v) || v == 0.0) continue;
       (v > 0 ? up : down).push_back({std::abs(v), &s});
     }
@@ -653,12 +652,12 @@ class StudyFigures {
     for (auto* side : {&up, &down})
       std::sort(side->begin(), side->end(), [](const Point& a, const Point& b) { return a.speed < b.speed; });
     const bool both = !up.empty() && !down.empty();
-    auto curve = [&](const std::vector<Point>& pts, Quantity SummaryRun::*q, const std::string& label, std::size_t colour,
+    auto curve = [&](const std::vector<Point>& pts, double RunSummary::*q, const std::string& label, std::size_t colour,
                      LineStyle line, Marker marker) {
       Curve c{label, {}, {}, paletteColour(colour), line, marker};
       for (const Point& p : pts) {
         c.x.push_back(p.speed);
-        c.y.push_back((p.run->*q).value);
+        c.y.push_back(p.run->*q);
       }
       return c;
     };
@@ -668,12 +667,12 @@ class StudyFigures {
 
     struct One {
       const char* file;
-      Quantity SummaryRun::*q;
+      double RunSummary::*q;
       std::string title, yLabel, caption;
     };
-    for (const One& one : {One{"sweep-l.png", &SummaryRun::finalL, "Janssen length after relaxation", "l (d)",
+    for (const One& one : {One{"sweep-l.png", &RunSummary::finalL, "Janssen length after relaxation", "l (d)",
                                "Janssen length l of the relaxed packing against the wall speed (log axis)."},
-                           One{"sweep-kappa.png", &SummaryRun::finalKappa, "Janssen " + kKappa + " after relaxation",
+                           One{"sweep-kappa.png", &RunSummary::finalKappa, "Janssen " + kKappa + " after relaxation",
                                kKappa + " (1)",
                                "Fraction of the weight carried by the walls, " + kKappa + " = R / (2 mu_w l), of the "
                                "relaxed packing against the wall speed (log axis)."}}) {
@@ -695,9 +694,9 @@ class StudyFigures {
     for (const bool isUp : {true, false}) {
       const auto& pts = isUp ? up : down;
       if (pts.empty()) continue;
-      sat.push_back(curve(pts, &SummaryRun::minSaturationStress, "minimum" + sideName(isUp), isUp ? 0 : 2,
+      sat.push_back(curve(pts, &RunSummary::minSaturationStress, "minimum" + sideName(isUp), isUp ? 0 : 2,
                           LineStyle::Solid, Marker::Circle));
-      sat.push_back(curve(pts, &SummaryRun::finalSaturationStress, "final" + sideName(isUp), isUp ? 1 : 3,
+      sat.push_back(curve(pts, &RunSummary::finalSaturationStress, "final" + sideName(isUp), isUp ? 1 : 3,
                           LineStyle::Dashed, Marker::Square));
     }
     if (!anyFinitePoint(sat)) {
@@ -717,24 +716,29 @@ class StudyFigures {
 
   // ---- report ----
 
-  // Rows "name, value" from a summary object: quantities, numbers, strings, and one level of
-  // nested objects (fits) flattened as "parent.key".
-  static void flatten(const json& j, const std::string& prefix, std::vector<std::vector<std::string>>& rows, int depth) {
-    if (!j.is_object() || depth > 2) return;
-    for (const auto& [k, v] : j.items()) {
-      const std::string name = prefix.empty() ? k : prefix + "." + k;
-      if (v.is_object() && v.contains("value")) {
-        rows.push_back({name, fmt(number(v), 4), v.value("unit", std::string())});
-      } else if (v.is_number()) {
-        rows.push_back({name, fmt(v.get<double>(), 4), ""});
-      } else if (v.is_boolean()) {
-        rows.push_back({name, v.get<bool>() ? "yes" : "no", ""});
-      } else if (v.is_string()) {
-        rows.push_back({name, v.get<std::string>(), ""});
-      } else if (v.is_object()) {
-        flatten(v, name, rows, depth + 1);
+  static std::vector<std::string> row(const std::string& name, double value, const char* unit) {
+    return {name, fmt(value, 4), unit};
+  }
+
+  // The headline rows of the initial packing: its stress, height, apparent mass and fits.
+  static std::vector<std::vector<std::string>> initialRows(const Snapshot& s) {
+    std::vector<std::vector<std::string>> rows{row("saturation_stress", s.saturationStress, "mg/d^2"),
+                                               row("height", s.height, "d"),
+                                               row("apparent_mass", s.apparentMass, "1")};
+    for (const FitResult* f : {&s.janssen, &s.vanelClement}) {
+      const std::string p = f == &s.janssen ? "janssen." : "vanel_clement.";
+      rows.push_back({p + "ok", f->ok ? "yes" : "no", ""});
+      if (!f->ok) {
+        rows.push_back({p + "reason", f->reason, ""});
+        continue;
       }
+      rows.push_back(row(p + "l", f->l, "d"));
+      rows.push_back(row(p + "kappa", f->kappa, "1"));
+      if (f == &s.vanelClement) rows.push_back(row(p + "a", f->a, "d"));
+      rows.push_back(row(p + "rms_residual", f->rmsResidual, "mg/d^2"));
     }
+    rows.push_back({"best_fit", s.bestFit, ""});
+    return rows;
   }
 
   void writeTheReport() {
@@ -746,37 +750,38 @@ class StudyFigures {
     r.facts.push_back({"study", result_.study});
     r.facts.push_back({"preset", result_.preset});
     r.facts.push_back({"schema version", std::to_string(result_.schemaVersion)});
-    for (const char* k : {"version", "commit", "build_type", "threads", "start_time", "end_time", "wall_seconds",
-                          "particle_steps_per_second"})
-      if (result_.provenance.is_object() && result_.provenance.contains(k)) {
-        const json& v = result_.provenance[k];
-        r.facts.push_back({k, v.is_string() ? v.get<std::string>() : (v.is_number() ? fmt(v.get<double>(), 4) : v.dump())});
-      }
-    for (const char* k : {"n_mobile", "n_base"})
-      if (result_.packingJson.is_object() && result_.packingJson.contains(k) && result_.packingJson[k].is_number())
-        r.facts.push_back({std::string("packing ") + k, fmt(result_.packingJson[k].get<double>(), 10)});
-
-    if (result_.summary.is_object() && result_.summary.contains("initial")) {
-      ReportTable t{"Headline numbers: initial packing", {"quantity", "value", "unit"}, {}};
-      flatten(result_.summary["initial"], "", t.rows, 0);
-      if (!t.rows.empty()) r.tables.push_back(t);
+    const studies::ProvenanceResult& p = result_.provenance;
+    r.facts.push_back({"version", p.version});
+    r.facts.push_back({"commit", p.commit});
+    r.facts.push_back({"build_type", p.buildType});
+    r.facts.push_back({"threads", std::to_string(p.threads)});
+    r.facts.push_back({"start_time", p.startTime});
+    if (!p.endTime.empty()) {
+      r.facts.push_back({"end_time", p.endTime});
+      r.facts.push_back({"wall_seconds", fmt(p.wallSeconds, 4)});
+      r.facts.push_back({"particle_steps_per_second", fmt(p.particleStepsPerSecond, 4)});
     }
-    if (!result_.summaryRuns.empty()) {
+    if (result_.packing) {
+      r.facts.push_back({"packing n_mobile", std::to_string(result_.packing->nMobile)});
+      r.facts.push_back({"packing n_base", std::to_string(result_.packing->nBase)});
+      r.tables.push_back(ReportTable{"Headline numbers: initial packing", {"quantity", "value", "unit"},
+                                     initialRows(result_.packing->snapshot)});
+    }
+    if (!result_.summaries.empty()) {
       ReportTable t{"Headline numbers: runs",
                     {"run", "v_s (d/tau)", "initial saturation (mg/d^2)", "min saturation (mg/d^2)",
                      "at wall distance (d)", "saturation at stop (mg/d^2)", "final saturation (mg/d^2)",
                      "final apparent mass", "final kappa", "final l (d)", "height change (%)"},
                     {}};
-      for (std::size_t i = 0; i < result_.summaryRuns.size(); ++i) {
-        const SummaryRun& s = result_.summaryRuns[i];
+      for (std::size_t i = 0; i < result_.summaries.size(); ++i) {
+        const RunSummary& s = result_.summaries[i];
         std::string label = s.label;
         if (label.empty()) label = i < result_.runs.size() && !result_.runs[i].label.empty() ? result_.runs[i].label
                                                                                            : std::to_string(i + 1);
-        t.rows.push_back({label, fmt(s.wallVelocity.value), fmt(s.initialSaturationStress.value),
-                          fmt(s.minSaturationStress.value), fmt(s.minSaturationWallDistance.value),
-                          fmt(s.stopSaturationStress.value), fmt(s.finalSaturationStress.value),
-                          fmt(s.finalApparentMass.value), fmt(s.finalKappa.value), fmt(s.finalL.value),
-                          fmt(s.heightChangePercent.value)});
+        t.rows.push_back({label, fmt(s.wallVelocity), fmt(s.initialSaturationStress), fmt(s.minSaturationStress),
+                          fmt(s.minSaturationWallDistance), fmt(s.stopSaturationStress),
+                          fmt(s.finalSaturationStress), fmt(s.finalApparentMass), fmt(s.finalKappa), fmt(s.finalL),
+                          fmt(s.heightChangePercent)});
       }
       r.tables.push_back(t);
     }
@@ -791,7 +796,7 @@ class StudyFigures {
 
   fs::path dir_, figures_;
   const RenderStudyOptions& opt_;
-  StudyResult result_;
+  studies::StudyResult result_;
   std::unique_ptr<OffscreenContext> gl_;
   std::map<std::string, ParticleTable> tables_;
   std::vector<std::pair<double, double>> bands_;

@@ -297,22 +297,6 @@ void fitLength(const ProfileFunctor& functor, std::initializer_list<double> star
 
 }  // namespace
 
-double reversedJanssenStress(double depth, double rho, double g, double l) {
-  if (depth <= 0) return 0;
-  return rho * g * l * std::expm1(std::min(depth / l, kMaxReversedExponent));
-}
-
-double janssenStress(double depth, double rho, double g, double l) {
-  if (depth <= 0) return 0;
-  return rho * g * l * oneMinusExp(depth / l);
-}
-
-double vanelClementStress(double depth, double rho, double g, double a, double l) {
-  if (depth <= 0) return 0;
-  if (depth <= a) return rho * g * depth;
-  return rho * g * (a + l * oneMinusExp((depth - a) / l));
-}
-
 ProfileFit fitJanssen(const std::vector<double>& z, const std::vector<double>& sigma,
                       const ProfileFitSetup& setup) {
   ProfileFit out;

@@ -6,7 +6,6 @@
 
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/fits.h"
-#include "silodem/studies/json_units.h"
 #include "silodem/studies/measurements.h"
 #include "silodem/studies/scene_setup.h"
 
@@ -14,33 +13,32 @@ namespace silodem::studies {
 
 namespace {
 
-nlohmann::json regionJson(const Region& r) {
-  return {{"r_max", quantity(r.rMax, "d")}, {"z_min", quantity(r.zMin, "d")}, {"z_max", quantity(r.zMax, "d")}};
-}
+RegionResult regionResult(const Region& r) { return {r.rMax, r.zMin, r.zMax}; }
 
-nlohmann::json fitJson(const ProfileFit& f) {
-  nlohmann::json j;
-  j["ok"] = f.ok;
-  j["model"] = f.model;
-  // A failed fit's numbers are a rejected estimate: only say why.
+FitResult fitResult(const ProfileFit& f) {
+  FitResult r;
+  r.ok = f.ok;
+  r.model = f.model;
   if (!f.ok) {
-    j["reason"] = f.reason;
-    return j;
+    // A failed fit's numbers are a rejected estimate: only say why.
+    r.reason = f.reason;
+    return r;
   }
-  j["l"] = quantity(f.l, "d");
-  j["l_err"] = quantity(f.lErr, "d");
-  j["kappa"] = quantity(f.kappa, "1");
-  j["kappa_err"] = quantity(f.kappaErr, "1");
+  r.l = f.l;
+  r.lErr = f.lErr;
+  r.kappa = f.kappa;
+  r.kappaErr = f.kappaErr;
   if (f.model == "vanel-clement") {
-    j["a"] = quantity(f.a, "d");
-    j["a_err"] = quantity(f.aErr, "d");
+    r.a = f.a;
+    r.aErr = f.aErr;
   }
-  j["rms_residual"] = quantity(f.rmsResidual, "mg/d^2");
-  j["points"] = f.n;
-  j["depth_range"] = quantities(std::vector<double>{f.depthMin, f.depthMax}, "d");
-  j["z0"] = quantity(f.z0, "d");
-  j["rho"] = quantity(f.rho, "m/d^3");
-  return j;
+  r.rmsResidual = f.rmsResidual;
+  r.points = f.n;
+  r.depthMin = f.depthMin;
+  r.depthMax = f.depthMax;
+  r.z0 = f.z0;
+  r.rho = f.rho;
+  return r;
 }
 
 void writeCsv(const ParticleArrays& p, const std::vector<double>& zInitial, const std::string& path) {
@@ -59,9 +57,6 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
                       const StudyConfig& cfg, const std::vector<double>& zInitial, const std::string& csvPath,
                       const std::string& csvRel) {
   Snapshot snap;
-  snap.label = label;
-  snap.time = time;
-  snap.wallDistance = wallDistance;
   snap.particles = sim.particles();
   snap.contacts = sim.contacts();
   const SnapshotView v = makeSnapshotView(snap.particles, snap.contacts, sim.config());
@@ -86,55 +81,36 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
   ZetaOptions zo;
   zo.bins = cfg.measure.zeta_bins;
   const ZetaHistograms zh = zetaHistograms(v, top, h.z0, zo);
-  snap.z0 = h.z0;
-  snap.baseTop = top;
-  snap.saturation = sat.value;
-  snap.apparentMass = am.value;
-
   writeCsv(snap.particles, zInitial, csvPath);
-  nlohmann::json& j = snap.json;
-  j["label"] = label;
-  j["time"] = quantity(time, "tau");
-  j["wall_distance"] = quantity(wallDistance, "d");
-  j["particles_file"] = csvRel;
-  j["base_top"] = quantity(top, "d");
-  j["height"] = quantity(h.z0, "d");
-  j["height_definition"] = h.definition;
-  j["packing_fraction"] = quantity(pf.phi, "1");
-  j["density"] = quantity(pf.density, "m/d^3");
-  j["packing_fraction_method"] = pf.method;
-  j["bulk_region"] = regionJson(pf.region);
-  j["stress_profile"] = {{"z", quantities(sp.z, "d")},
-                         {"sigma_zz", quantities(sp.sigmaZZ, "mg/d^2")},
-                         {"sigma_rr", quantities(sp.sigmaRR, "mg/d^2")},
-                         {"count", sp.count},
-                         {"slab_thickness", quantity(sp.slabThickness, "d")},
-                         {"method", sp.method}};
-  j["saturation_stress"] = quantity(sat.value, "mg/d^2");
-  j["saturation_stress_spread"] = quantity(sat.stddev, "mg/d^2");
-  j["saturation_depth_range"] = quantities(std::vector<double>{sat.depthMin, sat.depthMax}, "d");
-  j["apparent_mass"] = quantity(am.value, "1");
-  j["base_load"] = quantity(am.baseLoad, "mg");
-  j["janssen"] = fitJson(jf);
-  j["vanel_clement"] = fitJson(vc);
-  j["janssen_reversed"] = fitJson(rj);
+  SnapshotResult& m = snap.measured;
+  m.label = label;
+  m.time = time;
+  m.wallDistance = wallDistance;
+  m.particlesFile = csvRel;
+  m.baseTop = top;
+  m.height = h.z0;
+  m.heightDefinition = h.definition;
+  m.packingFraction = pf.phi;
+  m.density = pf.density;
+  m.packingFractionMethod = pf.method;
+  m.bulkRegion = regionResult(pf.region);
+  m.stress = {sp.z, sp.sigmaZZ, sp.sigmaRR, sp.count, sp.slabThickness, sp.method};
+  m.saturationStress = sat.value;
+  m.saturationSpread = sat.stddev;
+  m.saturationDepthMin = sat.depthMin;
+  m.saturationDepthMax = sat.depthMax;
+  m.apparentMass = am.value;
+  m.baseLoad = am.baseLoad;
+  m.janssen = fitResult(jf);
+  m.vanelClement = fitResult(vc);
+  m.janssenReversed = fitResult(rj);
+  m.bestFit = bestFitModel(m.janssen, m.vanelClement, m.janssenReversed);
   const ZetaRegions& zr = zh.regions;
-  j["zeta"] = {{"bin_edges", quantities(zh.binEdges, "1")},
-               {"bulk", zh.bulk},
-               {"wall", zh.wall},
-               {"wall_top", zh.wallTop},
-               {"coulomb_fraction",
-                {{"bulk", quantity(zh.coulombBulk, "1")},
-                 {"wall", quantity(zh.coulombWall, "1")},
-                 {"wall_top", quantity(zh.coulombWallTop, "1")}}},
-               {"regions",
-                {{"bulk", regionJson(zr.bulk)},
-                 {"wall", {{"z_min", quantity(zr.wallZMin, "d")}, {"z_max", quantity(zr.wallZMax, "d")}}},
-                 {"wall_top", {{"z_min", quantity(zr.wallTopZMin, "d")}}}}}};
+  m.zeta = {zh.binEdges,        zh.bulk,       zh.wall,       zh.wallTop, zh.coulombBulk, zh.coulombWall,
+            zh.coulombWallTop, regionResult(zr.bulk), zr.wallZMin, zr.wallZMax, zr.wallTopZMin};
   const Observables o = sim.observe();
-  j["kinetic_energy_per_particle"] =
-      quantity(o.mobileCount ? (o.kineticTranslational + o.kineticRotational) / o.mobileCount : 0.0, "mgd");
-  j["max_overlap"] = quantity(o.maxOverlap, "d");
+  m.kineticEnergyPerParticle = o.mobileCount ? (o.kineticTranslational + o.kineticRotational) / o.mobileCount : 0.0;
+  m.maxOverlap = o.maxOverlap;
   return snap;
 }
 
@@ -151,8 +127,8 @@ SeriesPoint measureSeriesPoint(const Simulation& sim, const StudyConfig& cfg) {
   return {h.z0, o.mobileMass > 0 ? o.baseLoad / o.mobileMass : NAN, sat.value};
 }
 
-nlohmann::json displacementJson(const Snapshot& from, const Snapshot& to, const std::string& label,
-                                const StudyConfig& cfg) {
+DisplacementResult measureDisplacement(const Snapshot& from, const Snapshot& to, const std::string& label,
+                                       const StudyConfig& cfg) {
   const SceneConfig scene = sceneFor(cfg);
   const SnapshotView a = makeSnapshotView(from.particles, from.contacts, scene);
   const SnapshotView b = makeSnapshotView(to.particles, to.contacts, scene);
@@ -162,25 +138,21 @@ nlohmann::json displacementJson(const Snapshot& from, const Snapshot& to, const 
   o.histogramBinWidth = cfg.measure.dz_bin;
   o.mapRBin = cfg.measure.map_dr;
   o.mapZBin = cfg.measure.map_dz;
-  const Displacements d = displacements(a, b, from.z0, o);
-  nlohmann::json rows = nlohmann::json::array();
-  for (const auto& row : d.meanDz) {
-    nlohmann::json r = nlohmann::json::array();
-    for (double x : row) r.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
-    rows.push_back(r);
-  }
-  return {{"label", label},
-          {"from", from.label},
-          {"to", to.label},
-          {"selection",
-           {{"z_initial_min", quantity(d.zMin, "d")}, {"z_initial_max", quantity(d.zMax, "d")},
-            {"particles", d.selected}}},
-          {"histogram", {{"bin_edges", quantities(d.histogramEdges, "d")}, {"counts", d.histogramCounts}}},
-          {"map",
-           {{"r_edges", quantities(d.rEdges, "d")},
-            {"z_edges", quantities(d.zEdges, "d")},
-            {"mean_dz", {{"values", rows}, {"unit", "d"}}},
-            {"counts", d.mapCounts}}}};
+  const Displacements d = displacements(a, b, from.measured.height, o);
+  DisplacementResult r;
+  r.label = label;
+  r.from = from.measured.label;
+  r.to = to.measured.label;
+  r.zInitialMin = d.zMin;
+  r.zInitialMax = d.zMax;
+  r.particles = d.selected;
+  r.histogramEdges = d.histogramEdges;
+  r.histogramCounts = d.histogramCounts;
+  r.rEdges = d.rEdges;
+  r.zEdges = d.zEdges;
+  r.meanDz = d.meanDz;
+  r.mapCounts = d.mapCounts;
+  return r;
 }
 
 }  // namespace silodem::studies

@@ -12,6 +12,7 @@
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/json_units.h"
 #include "silodem/studies/pour.h"
+#include "silodem/studies/results/study_result.h"
 #include "silodem/studies/scene_setup.h"
 #include "silodem/studies/snapshot.h"
 #include "silodem/studies/state_file.h"
@@ -60,24 +61,31 @@ nlohmann::json checkPackingFile(const std::string& path, const nlohmann::json& c
 }
 
 std::string ensurePacking(const StudyConfig& cfg, const nlohmann::json& cfgJson, const std::string& cacheDir,
-                          const RunControl& control, nlohmann::json* pourInfo, Checkpointer* cp,
+                          const RunControl& control, std::optional<PourInfo>* pourInfo, Checkpointer* cp,
                           const PhaseResume* resume) {
   const nlohmann::json key = packingKey(cfgJson);
   fs::create_directories(cacheDir);
   const std::string path = packingFile(cfgJson, cacheDir);
   const nlohmann::json header = checkPackingFile(path, cfgJson);
   if (!header.is_null()) {
-    if (pourInfo) *pourInfo = header.value("pour", nlohmann::json::object());
+    if (pourInfo && header.contains("pour")) {
+      try {
+        *pourInfo = pourInfoFromJson(header["pour"]);
+      } catch (const ResultFormatError& e) {
+        throw StateFileError(path + ": the packing file's pour record is damaged: " + e.what() + "; remove it");
+      }
+    }
     return path;
   }
   const PourResult r = pourPacking(cfg, control, cp, resume);
-  nlohmann::json pour = {{"base_grains", r.baseGrains},
-                         {"pour_time", quantity(r.pourTime, "tau")},
-                         {"settle_time", quantity(r.settleTime, "tau")},
-                         {"kinetic_energy_per_particle", quantity(r.kineticEnergy, "mgd")},
-                         {"particle_steps", r.particleSteps},
-                         {"wall_seconds", quantity(r.wallSeconds, "s")}};
-  saveStateFile(path, r.state, {{"kind", "packing"}, {"config", key}, {"pour", pour}});
+  PourInfo pour;
+  pour.baseGrains = r.baseGrains;
+  pour.pourTime = r.pourTime;
+  pour.settleTime = r.settleTime;
+  pour.kineticEnergy = r.kineticEnergy;
+  pour.particleSteps = r.particleSteps;
+  pour.wallSeconds = r.wallSeconds;
+  saveStateFile(path, r.state, {{"kind", "packing"}, {"config", key}, {"pour", toJson(pour)}});
   if (pourInfo) *pourInfo = pour;
   return path;
 }
@@ -121,7 +129,7 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
 
   // The study's position: stage "packing" until the packing is in the result, then "runs"
   // with the index of the next wall run.
-  nlohmann::json result;
+  StudyResult result;
   std::string stage = "packing";
   size_t nextRun = 0;
   int64_t particleSteps = 0;
@@ -135,18 +143,18 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     checkPackingFile(packingPath, cfgJson);
     fs::create_directories(opt.outDir + "/snapshots");
     lock = std::make_unique<FolderLock>(opt.outDir);
-    result["schema_version"] = 1;
-    result["study"] = cfg.study;
-    result["preset"] = cfg.preset;
-    result["config"] = cfgJson;
-    result["complete"] = false;
-    result["provenance"] = {{"version", opt.provenance.version}, {"commit", opt.provenance.commit},
-                            {"build_type", opt.provenance.buildType}, {"threads", cfg.threads},
-                            {"start_time", isoNow()}};
+    result.study = cfg.study;
+    result.preset = cfg.preset;
+    result.config = cfgJson;
+    result.provenance.version = opt.provenance.version;
+    result.provenance.commit = opt.provenance.commit;
+    result.provenance.buildType = opt.provenance.buildType;
+    result.provenance.threads = cfg.threads;
+    result.provenance.startTime = isoNow();
   } else {
     try {
       const nlohmann::json& st = from->header.at("study");
-      result = st.at("result");
+      result = studyResultFromJson(st.at("result"));
       stage = st.at("stage").get<std::string>();
       nextRun = st.at("next_run").get<size_t>();
       particleSteps = st.at("particle_steps").get<int64_t>();
@@ -155,28 +163,30 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
       resumeTag = from->header.at("phase").at("tag").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
       throw StateFileError(cpPath + ": not a valid silodem checkpoint: the study progress is incomplete: " + e.what());
+    } catch (const ResultFormatError& e) {
+      throw StateFileError(cpPath + ": not a valid silodem checkpoint: its result: " + e.what());
     }
-    if ((stage != "packing" && stage != "runs") || !result.is_object() || result.value("config", nlohmann::json()) != cfgJson ||
-        nextRun > cfg.sweep.speeds.size() || (stage == "runs" && (!result.contains("runs") || result["runs"].size() != nextRun)))
+    if ((stage != "packing" && stage != "runs") || result.config != cfgJson || nextRun > cfg.sweep.speeds.size() ||
+        (stage == "runs" && (!result.packing || result.runs.size() != nextRun)))
       throw StateFileError(cpPath + ": not a valid silodem checkpoint: its study progress does not match its config");
     phase = {cpPath, from->header["phase"], from->state, from->kept};
     lock = std::make_unique<FolderLock>(opt.outDir);
     removeTempFiles(opt.outDir);
     fs::create_directories(opt.outDir + "/snapshots");
   }
-  nlohmann::json& prov = result["provenance"];
+  ProvenanceResult& prov = result.provenance;
   auto sessionSeconds = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   };
   auto finishProvenance = [&] {
     const double s = wallBefore + sessionSeconds();
-    prov["end_time"] = isoNow();
-    prov["wall_seconds"] = quantity(s, "s");
-    prov["particle_steps"] = particleSteps;
-    prov["particle_steps_per_second"] = quantity(s > 0 ? particleSteps / s : 0.0, "1/s");
-    prov["resumes"] = resumes;
+    prov.endTime = isoNow();
+    prov.wallSeconds = s;
+    prov.particleSteps = particleSteps;
+    prov.particleStepsPerSecond = s > 0 ? particleSteps / s : 0.0;
+    prov.resumes = resumes;
   };
-  auto write = [&] { writeFileAtomic(opt.outDir + "/result.json", result.dump(1) + "\n"); };
+  auto write = [&] { writeFileAtomic(opt.outDir + "/result.json", toJson(result).dump(1) + "\n"); };
 
   std::unique_ptr<Checkpointer> cp;
   auto setStudy = [&] {
@@ -189,7 +199,7 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
                  {"particle_steps", particleSteps},
                  {"resumes", resumes},
                  {"wall_seconds", exactNumber(wallBefore + sessionSeconds())},
-                 {"result", result}};
+                 {"result", toJson(result)}};
   };
   if (opt.checkpoints) {
     cp = std::make_unique<Checkpointer>(cpPath, cfg.checkpoint_interval, opt.control.stopRequested);
@@ -208,31 +218,22 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     throw StateFileError(cpPath + ": not a valid silodem checkpoint: its wall run does not match its study progress");
 
   try {
-    nlohmann::json pourInfo;
+    std::optional<PourInfo> pourInfo;
     setStudy();
     const std::string path = ensurePacking(cfg, cfgJson, cache, opt.control, &pourInfo, cp.get(), pourResume);
     nlohmann::json header;
     const EngineState packing = loadStateFile(path, header);
     if (stage == "packing") {
-      if (pourInfo.contains("particle_steps")) particleSteps += pourInfo["particle_steps"].get<int64_t>();
+      if (pourInfo) particleSteps += pourInfo->particleSteps;
       Simulation sim(sceneFor(cfg));
       sim.loadState(packing);
       int64_t base = 0;
       for (uint8_t im : packing.particles.immobile) base += im;
       const Snapshot s = takeSnapshot(sim, "packing", 0, 0, cfg, {}, opt.outDir + "/snapshots/packing.csv",
                                       "snapshots/packing.csv");
-      result["packing"] = {{"file", fs::absolute(path).string()},
-                           {"n_mobile", static_cast<int64_t>(packing.particles.size()) - base},
-                           {"n_base", base},
-                           {"pour", pourInfo},
-                           {"snapshot", s.json}};
-      result["summary"]["initial"] = {{"saturation_stress", s.json["saturation_stress"]},
-                                      {"height", s.json["height"]},
-                                      {"apparent_mass", s.json["apparent_mass"]},
-                                      {"janssen", s.json["janssen"]},
-                                      {"vanel_clement", s.json["vanel_clement"]}};
-      result["runs"] = nlohmann::json::array();
-      result["summary"]["runs"] = nlohmann::json::array();
+      result.packing = PackingResult{fs::absolute(path).string(),
+                                     static_cast<int64_t>(packing.particles.size()) - base, base, pourInfo,
+                                     s.measured};
       stage = "runs";
       nextRun = 0;
       write();
@@ -243,11 +244,11 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     for (size_t k = nextRun; k < cfg.sweep.speeds.size() && cfg.study != "pour"; ++k) {
       const std::string tag = "run" + std::to_string(k);
       setStudy();
-      WallRunResult r = runWall(cfg, packing, cfg.sweep.speeds[k], opt.outDir, tag, opt.control, cp.get(),
+      WallRunOutcome r = runWall(cfg, packing, cfg.sweep.speeds[k], opt.outDir, tag, opt.control, cp.get(),
                                 k == resumedRun ? runResume : nullptr);
       particleSteps += r.particleSteps;
-      result["runs"].push_back(std::move(r.run));
-      result["summary"]["runs"].push_back(std::move(r.summary));
+      result.runs.push_back(std::move(r.run));
+      result.summaries.push_back(r.summary);
       nextRun = k + 1;
       finishProvenance();
       write();
@@ -260,19 +261,20 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     else if (cp->written() > 0) kept = "the last good checkpoint (" + cp->lastDescription() + ")";
     throw NumericalFailure(std::string(e.what()) + "; kept " + kept + (cp ? " in " + cpPath : std::string()));
   }
-  result["complete"] = true;
+  result.complete = true;
   finishProvenance();
   write();
   if (cp) {
     std::error_code ec;
     fs::remove(cpPath, ec);
   }
-  return result;
+  return toJson(result);
 }
 
 }  // namespace
 
-nlohmann::json runStudy(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt) {
+nlohmann::json runStudy(const StudyConfig& cfg, const StudyOptions& opt) {
+  const nlohmann::json cfgJson = toJson(cfg);
   // A grid of small runs, resumed run by run from its result.json (tradeoff.h).
   if (cfg.study == "tradeoff") return runTradeoff(cfg, cfgJson, opt);
   return execute(cfg, cfgJson, opt, nullptr);

@@ -290,7 +290,7 @@ void Runner::stopped() {
 // A packing from the shared cache (poured and saved there when missing): a resumed or repeated
 // tradeoff pours nothing twice.
 EngineState Runner::packingFor(const StudyConfig& c, const std::string& what, json* info, double* seconds) {
-  json pour;
+  std::optional<PourInfo> pour;
   // A stop inside the pour is honoured at its next poll; no pour checkpoint is kept (the
   // resumed study pours again).
   Checkpointer stopper(opt_.outDir + "/runs/stop.state", 1e300, opt_.control.stopRequested);
@@ -302,10 +302,10 @@ EngineState Runner::packingFor(const StudyConfig& c, const std::string& what, js
   }
   json header;
   EngineState st = loadStateFile(path, header);
-  *seconds = pour.contains("wall_seconds") ? pour["wall_seconds"].value("value", 0.0) : 0.0;
+  *seconds = pour ? pour->wallSeconds : 0.0;
   if (info) {
     *info = {{"name", what}, {"file", std::filesystem::absolute(path).string()}, {"particles", st.particles.size()},
-             {"pour", pour}};
+             {"pour", pour ? toJson(*pour) : json::object()}};
   }
   return st;
 }
@@ -369,34 +369,28 @@ json Runner::runReplica(const Setting& s, int nudge, const std::string& tag) {
       steps += std::llround((sim.time() - t) / c.model.dt) * static_cast<int64_t>(sim.particles().size());
       start = restartedAtZero(sim.saveState());
     }
-    const WallRunResult w = runWall(c, start, c.sweep.speeds[0], opt_.outDir + "/runs", tag,
-                                    sub(s.sweep + "=" + num(s.value) + " #" + std::to_string(nudge)), &stopper);
+    const WallRunOutcome w = runWall(c, start, c.sweep.speeds[0], opt_.outDir + "/runs", tag,
+                                     sub(s.sweep + "=" + num(s.value) + " #" + std::to_string(nudge)), &stopper);
     const double secs = since(t0);
     steps += w.particleSteps;
     rep["status"] = "ok";
     rep["wall_seconds"] = secs;
     rep["particle_steps"] = steps;
-    rep["relaxed_to_threshold"] = w.run.at("relaxed_to_threshold");
-    rep["relax_time"] = w.run.at("relax_time");
-    const json& sum = w.summary;
-    auto val = [&](const char* k) {
-      const json& q = sum.at(k).at("value");
-      return q.is_null() ? kNaN : q.get<double>();
-    };
+    rep["relaxed_to_threshold"] = w.run.relaxedToThreshold;
+    rep["relax_time"] = quantity(w.run.relaxTime, "tau");
+    const RunSummary& sum = w.summary;
     double maxOverlap = 0;
-    for (const json& snap : w.run.at("snapshots")) {
-      const json& q = snap.at("max_overlap").at("value");
-      if (!q.is_null()) maxOverlap = std::max(maxOverlap, q.get<double>());
-    }
+    for (const SnapshotResult& snap : w.run.snapshots)
+      if (std::isfinite(snap.maxOverlap)) maxOverlap = std::max(maxOverlap, snap.maxOverlap);
     json& r = rep["results"];
-    r["saturation_stress"] = numberOrNull(val("final_saturation_stress"));
-    r["min_saturation_stress"] = numberOrNull(val("min_saturation_stress"));
-    r["janssen_l"] = numberOrNull(val("final_l"));
-    r["kappa"] = numberOrNull(val("final_kappa"));
-    r["height_change_percent"] = numberOrNull(val("height_change_percent"));
+    r["saturation_stress"] = numberOrNull(sum.finalSaturationStress);
+    r["min_saturation_stress"] = numberOrNull(sum.minSaturationStress);
+    r["janssen_l"] = numberOrNull(sum.finalL);
+    r["kappa"] = numberOrNull(sum.finalKappa);
+    r["height_change_percent"] = numberOrNull(sum.heightChangePercent);
     r["max_overlap"] = numberOrNull(maxOverlap);
-    r["initial_saturation_stress"] = numberOrNull(val("initial_saturation_stress"));
-    r["final_apparent_mass"] = numberOrNull(val("final_apparent_mass"));
+    r["initial_saturation_stress"] = numberOrNull(sum.initialSaturationStress);
+    r["final_apparent_mass"] = numberOrNull(sum.finalApparentMass);
   } catch (const StopRequested&) {
     stopped();
   } catch (const NumericalFailure& f) {

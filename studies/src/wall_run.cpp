@@ -20,82 +20,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Series {
-  std::vector<double> time, wallDistance, apparentMass, saturation, height, kinetic;
-  std::vector<std::string> phase;
-  void add(const Simulation& sim, const StudyConfig& cfg, double wallDistance, const char* ph) {
-    const SeriesPoint p = measureSeriesPoint(sim, cfg);
-    time.push_back(sim.time());
-    this->wallDistance.push_back(wallDistance);
-    apparentMass.push_back(p.apparentMass);
-    saturation.push_back(p.saturation);
-    height.push_back(p.z0);
-    kinetic.push_back(kineticEnergyPerParticle(sim));
-    phase.push_back(ph);
-  }
-  // Lossless, for checkpoints (json() drops NaN to null).
-  nlohmann::json exact() const {
-    return {{"time", exactNumbers(time)},          {"wall_distance", exactNumbers(wallDistance)},
-            {"apparent_mass", exactNumbers(apparentMass)}, {"saturation", exactNumbers(saturation)},
-            {"height", exactNumbers(height)},      {"kinetic", exactNumbers(kinetic)},
-            {"phase", phase}};
-  }
-  static Series fromExact(const nlohmann::json& j) {
-    Series s;
-    s.time = readExactNumbers(j.at("time"));
-    s.wallDistance = readExactNumbers(j.at("wall_distance"));
-    s.apparentMass = readExactNumbers(j.at("apparent_mass"));
-    s.saturation = readExactNumbers(j.at("saturation"));
-    s.height = readExactNumbers(j.at("height"));
-    s.kinetic = readExactNumbers(j.at("kinetic"));
-    s.phase = j.at("phase").get<std::vector<std::string>>();
-    const size_t n = s.time.size();
-    for (size_t m : {s.wallDistance.size(), s.apparentMass.size(), s.saturation.size(), s.height.size(),
-                     s.kinetic.size(), s.phase.size()})
-      if (m != n) throw StateFileError("the series arrays differ in length");
-    return s;
-  }
-  nlohmann::json json() const {
-    return {{"time", quantities(time, "tau")},
-            {"wall_distance", quantities(wallDistance, "d")},
-            {"apparent_mass", quantities(apparentMass, "1")},
-            {"saturation_stress", quantities(saturation, "mg/d^2")},
-            {"height", quantities(height, "d")},
-            {"kinetic_energy", quantities(kinetic, "mgd")},
-            {"phase", phase}};
-  }
-};
-
-double fitValue(const nlohmann::json& snapshot, const char* fit, const char* key) {
-  const nlohmann::json& f = snapshot.at(fit);
-  if (!f.value("ok", false) || !f.contains(key) || f[key]["value"].is_null())
-    return std::numeric_limits<double>::quiet_NaN();
-  return f[key]["value"].get<double>();
-}
-
-// A snapshot's measured part, losslessly; particles and contacts are re-made from a state.
-nlohmann::json snapshotExact(const Snapshot& s) {
-  return {{"label", s.label},
-          {"time", exactNumber(s.time)},
-          {"wall_distance", exactNumber(s.wallDistance)},
-          {"z0", exactNumber(s.z0)},
-          {"base_top", exactNumber(s.baseTop)},
-          {"saturation", exactNumber(s.saturation)},
-          {"apparent_mass", exactNumber(s.apparentMass)},
-          {"json", s.json}};
-}
-
-Snapshot snapshotFromExact(const nlohmann::json& j) {
-  Snapshot s;
-  s.label = j.at("label").get<std::string>();
-  s.time = readExactNumber(j.at("time"));
-  s.wallDistance = readExactNumber(j.at("wall_distance"));
-  s.z0 = readExactNumber(j.at("z0"));
-  s.baseTop = readExactNumber(j.at("base_top"));
-  s.saturation = readExactNumber(j.at("saturation"));
-  s.apparentMass = readExactNumber(j.at("apparent_mass"));
-  s.json = j.at("json");
-  return s;
+void addSample(SeriesResult& s, const Simulation& sim, const StudyConfig& cfg, double wallDistance, const char* phase) {
+  const SeriesPoint p = measureSeriesPoint(sim, cfg);
+  s.time.push_back(sim.time());
+  s.wallDistance.push_back(wallDistance);
+  s.apparentMass.push_back(p.apparentMass);
+  s.saturationStress.push_back(p.saturation);
+  s.height.push_back(p.z0);
+  s.kineticEnergy.push_back(kineticEnergyPerParticle(sim));
+  s.phase.push_back(phase);
 }
 
 }  // namespace
@@ -106,7 +39,7 @@ std::string speedLabel(double speed) {
   return b;
 }
 
-WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double speed,
+WallRunOutcome runWall(const StudyConfig& cfg, const EngineState& packing, double speed,
                       const std::string& runDir, const std::string& tag, const RunControl& control,
                       Checkpointer* cp, const PhaseResume* resume) {
   const double dt = cfg.model.dt;
@@ -183,7 +116,7 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
   std::sort(snapSteps.begin(), snapSteps.end());
   const int64_t seriesSteps = std::max<int64_t>(1, std::llround(cfg.measure.series_interval / dt));
 
-  Series series;
+  SeriesResult series;
   std::string stage = "move";
   int64_t done = 0, nextSeries = seriesSteps;
   size_t nextSnap = 0;
@@ -200,8 +133,8 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
       if (ph.at("run") != tag || readExactNumber(ph.at("speed")) != speed || ph.at("move_steps") != moveSteps)
         throw StateFileError("it is of run " + ph.at("run").dump() + ", not of " + tag + " at " + name);
       particleSteps = ph.at("particle_steps").get<int64_t>();
-      series = Series::fromExact(ph.at("series"));
-      for (const nlohmann::json& j : ph.at("snapshots")) snaps.push_back(snapshotFromExact(j));
+      series = seriesFromJson(ph.at("series"));
+      for (const nlohmann::json& j : ph.at("snapshots")) snaps.push_back({snapshotFromJson(j), {}, {}});
       done = ph.at("done").get<int64_t>();
       nextSeries = ph.at("next_series").get<int64_t>();
       nextSnap = ph.at("next_snap").get<size_t>();
@@ -213,15 +146,17 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
       }
     } catch (const nlohmann::json::exception& e) {
       throw StateFileError(resume->source + ": checkpoint of " + tag + " is incomplete: " + e.what());
+    } catch (const ResultFormatError& e) {
+      throw StateFileError(resume->source + ": checkpoint of " + tag + " is incomplete: " + e.what());
     } catch (const StateFileError& e) {
       throw StateFileError(resume->source + ": checkpoint of " + tag + ": " + e.what());
     }
     const bool relaxing = stage == "relax";
-    if (resume->state.particles.size() != static_cast<size_t>(n) || snaps.empty() || snaps.front().label != "start" ||
+    if (resume->state.particles.size() != static_cast<size_t>(n) || snaps.empty() || snaps.front().measured.label != "start" ||
         resume->kept.size() != (relaxing ? 1u : 0u) ||
         (relaxing && resume->kept[0].particles.size() != static_cast<size_t>(n)) || done < 0 ||
         done > moveSteps || nextSnap > snapSteps.size() || chunkLeft < 0 || chunkLeft > seriesSteps ||
-        (relaxing && (done != moveSteps || snaps.back().label != "stop")))
+        (relaxing && (done != moveSteps || snaps.back().measured.label != "stop")))
       throw StateFileError(resume->source + ": checkpoint of " + tag + " does not match its config or packing");
     try {
       sim.loadState(resume->state);
@@ -247,7 +182,7 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
     }
   } else {
     snapshot("start");
-    series.add(sim, cfg, 0, "move");
+    addSample(series, sim, cfg, 0, "move");
   }
 
   auto checkpoint = [&] {
@@ -261,9 +196,9 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
                          {"next_series", nextSeries},
                          {"next_snap", nextSnap},
                          {"moving", moving},
-                         {"series", series.exact()},
+                         {"series", toJson(series)},
                          {"snapshots", nlohmann::json::array()}};
-    for (const Snapshot& s : snaps) ph["snapshots"].push_back(snapshotExact(s));
+    for (const Snapshot& s : snaps) ph["snapshots"].push_back(toJson(s.measured));
     std::vector<const EngineState*> kept;
     if (stage == "relax") {
       ph["stop_distance"] = exactNumber(stopDistance);
@@ -284,7 +219,7 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
       if (done == target) {
         const double wd = sim.observe().wallDisplacement;
         if (done == nextSeries) {
-          series.add(sim, cfg, wd, "move");
+          addSample(series, sim, cfg, wd, "move");
           nextSeries += seriesSteps;
         }
         if (nextSnap < snapSteps.size() && done == snapSteps[nextSnap]) {
@@ -311,7 +246,7 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
     const int64_t s = std::min(chunkLeft, kChunkSteps);
     advance(s, "relax");
     chunkLeft -= s;
-    if (chunkLeft == 0) series.add(sim, cfg, stopDistance, "relax");
+    if (chunkLeft == 0) addSample(series, sim, cfg, stopDistance, "relax");
     report("relax " + name, (sim.time() - relaxStart) / cfg.sweep.relax_max_time);
     checkpoint();
   }
@@ -320,44 +255,22 @@ WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double
   const Snapshot& stop = snaps[snaps.size() - 2];
   const Snapshot& relaxed = snaps.back();
 
-  WallRunResult out;
+  WallRunOutcome out;
   out.particleSteps = particleSteps;
-  nlohmann::json& run = out.run;
-  run["label"] = name;
-  run["tag"] = tag;
-  run["wall_velocity"] = quantity(speed, "d/tau");
-  run["move_time"] = quantity(moveSteps * dt, "tau");
-  run["move_distance"] = quantity(speed * moveSteps * dt, "d");
-  run["relax_time"] = quantity(sim.time() - relaxStart, "tau");
-  run["relaxed_to_threshold"] = settled;
-  run["snapshots"] = nlohmann::json::array();
-  for (const Snapshot& s : snaps) run["snapshots"].push_back(s.json);
-  run["snapshot_distances_beyond_move"] = quantities(beyondMove, "d");
-  run["series"] = series.json();
-  run["displacements"] = {displacementJson(start, stop, "movement", cfg),
-                          displacementJson(stop, relaxed, "relaxation", cfg)};
-
-  // Headline numbers: the minimum of the saturation stress while moving, and the final state.
-  double minSat = std::numeric_limits<double>::infinity(), minAt = 0;
-  for (size_t k = 0; k < series.time.size(); ++k)
-    if (series.phase[k] == "move" && std::isfinite(series.saturation[k]) && series.saturation[k] < minSat) {
-      minSat = series.saturation[k];
-      minAt = series.wallDistance[k];
-    }
-  nlohmann::json& sum = out.summary;
-  sum["label"] = name;
-  sum["wall_velocity"] = quantity(speed, "d/tau");
-  sum["move_distance"] = quantity(speed * moveSteps * dt, "d");
-  sum["initial_saturation_stress"] = quantity(start.saturation, "mg/d^2");
-  sum["min_saturation_stress"] = quantity(minSat, "mg/d^2");
-  sum["min_saturation_wall_distance"] = quantity(minAt, "d");
-  sum["stop_saturation_stress"] = quantity(stop.saturation, "mg/d^2");
-  sum["final_saturation_stress"] = quantity(relaxed.saturation, "mg/d^2");
-  sum["initial_apparent_mass"] = quantity(start.apparentMass, "1");
-  sum["final_apparent_mass"] = quantity(relaxed.apparentMass, "1");
-  sum["final_kappa"] = quantity(fitValue(relaxed.json, "janssen", "kappa"), "1");
-  sum["final_l"] = quantity(fitValue(relaxed.json, "janssen", "l"), "d");
-  sum["height_change_percent"] = quantity(100 * (relaxed.z0 - start.z0) / start.z0, "1");
+  WallRunResult& run = out.run;
+  run.label = name;
+  run.tag = tag;
+  run.wallVelocity = speed;
+  run.moveTime = moveSteps * dt;
+  run.moveDistance = speed * moveSteps * dt;
+  run.relaxTime = sim.time() - relaxStart;
+  run.relaxedToThreshold = settled;
+  for (const Snapshot& s : snaps) run.snapshots.push_back(s.measured);
+  run.snapshotDistancesBeyondMove = beyondMove;
+  run.series = std::move(series);
+  run.displacements = {measureDisplacement(start, stop, "movement", cfg),
+                       measureDisplacement(stop, relaxed, "relaxation", cfg)};
+  out.summary = runSummary(run);
   return out;
 }
 

@@ -16,7 +16,7 @@ add_executable(render_tests
   test_tick_labels.cpp
   test_tradeoff.cpp
 )
-target_link_libraries(render_tests PRIVATE silodem_render GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(render_tests PRIVATE silodem_render silodem_results GTest::gtest_main nlohmann_json::nlohmann_json)
 # Unit tests of render/'s internals (tick labels, caption fitting) include its src/.
 target_include_directories(render_tests PRIVATE $<TARGET_PROPERTY:silodem_render,SOURCE_DIR>/src)
 # The GLEW overrides of silodem_render must be exported from the executable (docs/rendering.md).

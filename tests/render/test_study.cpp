@@ -9,7 +9,6 @@
 #include "silodem/render/colour.h"
 #include "silodem/render/image_check.h"
 #include "silodem/render/render_error.h"
-#include "silodem/render/stress_fits.h"
 #include "silodem/render/study_renderer.h"
 #include "study_fixture.h"
 
@@ -23,19 +22,6 @@ bool has(const std::vector<fs::path>& files, const std::string& name) {
 }
 
 }  // namespace
-
-TEST(StressFits, JanssenAndVanelClement) {
-  EXPECT_DOUBLE_EQ(janssenStress(0.0, 0.6, 10.0), 0.0);
-  EXPECT_DOUBLE_EQ(janssenStress(-3.0, 0.6, 10.0), 0.0);
-  EXPECT_NEAR(janssenStress(10.0, 0.6, 10.0), 0.6 * 10.0 * (1 - std::exp(-1.0)), 1e-12);
-  EXPECT_NEAR(janssenStress(1e4, 0.6, 10.0), 6.0, 1e-9);  // saturates at rho g l
-  EXPECT_TRUE(std::isnan(janssenStress(1.0, 0.6, 0.0)));
-  // Hydrostatic above a, continuous at a, saturating at rho g (a + l).
-  EXPECT_NEAR(vanelClementStress(2.0, 0.6, 10.0, 4.0), 1.2, 1e-12);
-  EXPECT_NEAR(vanelClementStress(4.0 - 1e-9, 0.6, 10.0, 4.0), vanelClementStress(4.0 + 1e-9, 0.6, 10.0, 4.0), 1e-8);
-  EXPECT_NEAR(vanelClementStress(1e4, 0.6, 10.0, 4.0), 0.6 * 14.0, 1e-9);
-  EXPECT_NEAR(vanelClementStress(7.0, 0.6, 10.0, -1.0), janssenStress(7.0, 0.6, 10.0), 1e-12);
-}
 
 TEST(Study, SweepRendersEveryFigureAndReport) {
   TempDir dir("study");
@@ -113,25 +99,52 @@ TEST(Study, MissingResultThrows) {
   EXPECT_THROW(renderStudy(dir.path()), RenderError);
 }
 
+TEST(Study, OtherSchemaVersionIsRefusedWithTheVersions) {
+  TempDir dir("oldschema");
+  nlohmann::json r = toJson(fixture::study(dir.path()));
+  r["schema_version"] = 1;
+  std::ofstream(dir.path() / "result.json") << r.dump();
+  try {
+    renderStudy(dir.path());
+    FAIL() << "a version-1 result was rendered";
+  } catch (const RenderError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("result.json"), std::string::npos) << what;
+    EXPECT_NE(what.find("schema_version 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("version 2"), std::string::npos) << what;
+  }
+}
+
+TEST(Study, MissingPieceIsNamed) {
+  TempDir dir("missingpiece");
+  nlohmann::json r = toJson(fixture::study(dir.path()));
+  r["runs"][1]["series"].erase("height");
+  std::ofstream(dir.path() / "result.json") << r.dump();
+  try {
+    renderStudy(dir.path());
+    FAIL() << "a result without runs[1].series.height was rendered";
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("runs[1].series.\"height\" is missing"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Study, OddResultRendersWhatItCanAndLogs) {
   TempDir dir("odd");
-  nlohmann::json r = {
-      {"schema_version", 1},
-      {"study", "downward-sweep"},
-      {"runs",
-       {{{"label", "v_s=-1e-2"},
-         {"wall_velocity", {{"value", -1e-2}, {"unit", "d/tau"}}},
-         {"snapshots",
-          {{{"label", "start"}, {"particles_file", "snapshots/missing.csv"},
-            {"stress_profile", {{"z", {{"values", nlohmann::json::array()}}}, {"sigma_zz", nlohmann::json::array()}}},
-            {"janssen", {{"ok", false}, {"reason", "too few points"}}}},
-           {{"label", "stop"}, {"stress_profile", {{"z", {1.0, 2.0, nullptr}}, {"sigma_zz", {3.0, nullptr, 1.0}}}},
-            {"height", 5.0}}}},
-         {"series", {{"time", {0.0, 1.0}}, {"apparent_mass", {nullptr, nullptr}}}},
-         {"displacements", {{{"label", "movement"}, {"histogram", {{"bin_edges", {0.0}}, {"counts", {}}}},
-                             {"map", {{"r_edges", {0, 1}}, {"z_edges", {0, 1}}, {"mean_dz", {{nullptr}}}}}}}}}}},
-      {"summary", {{"runs", {{{"wall_velocity", -1e-2}, {"final_l", nullptr}}}}}}};
-  std::ofstream(dir.path() / "result.json") << r.dump();
+  silodem::studies::StudyResult r = fixture::study(dir.path());
+  r.study = "downward-sweep";
+  r.packing.reset();
+  r.runs.resize(1);
+  r.summaries.resize(1);
+  silodem::studies::WallRunResult& run = r.runs[0];
+  run.snapshots[0].particlesFile = "snapshots/missing.csv";
+  run.snapshots[0].stress = {};
+  run.snapshots[0].janssen = fixture::fit(false, 0, 0, 0, false);
+  run.snapshots[1].stress.sigmaZZ.assign(run.snapshots[1].stress.z.size(), NAN);
+  for (double& m : run.series.apparentMass) m = NAN;
+  run.displacements[0].histogramCounts.assign(run.displacements[0].histogramCounts.size(), 0);
+  for (auto& row : run.displacements[0].meanDz) row.assign(row.size(), NAN);
+  r.summaries[0].finalL = NAN;
+  fixture::write(dir.path(), r);
   std::vector<std::string> log;
   RenderStudyOptions opt;
   opt.log = [&](const std::string& s) { log.push_back(s); };
@@ -143,31 +156,28 @@ TEST(Study, OddResultRendersWhatItCanAndLogs) {
     if (f.extension() == ".png") EXPECT_FALSE(inspectPng(f).uniform) << f;
 }
 
-TEST(StressFits, ReversedJanssenGrowsFromHydrostatic) {
-  EXPECT_DOUBLE_EQ(reversedJanssenStress(-1.0, 0.6, 6.0), 0.0);
-  EXPECT_NEAR(reversedJanssenStress(12.0, 0.6, 6.0), 0.6 * 6.0 * std::expm1(2.0), 1e-12);
-  EXPECT_NEAR(reversedJanssenStress(1e-6, 0.6, 6.0), 0.6e-6, 1e-12);  // hydrostatic at the top
-  EXPECT_TRUE(std::isnan(reversedJanssenStress(1.0, 0.6, -2.0)));
-}
-
-TEST(Study, ReversedJanssenIsShownOnlyWhereItBeatsJanssen) {
+TEST(Study, ReversedJanssenIsShownOnlyWhereTheResultNamesItBest) {
   TempDir dir("reversed");
-  fixture::writeStudy(dir.path());
-  const fs::path resultFile = dir.path() / "result.json";
-  nlohmann::json r = nlohmann::json::parse(slurp(resultFile));
-  // Run 0: at the stop the reversed form fits better (a wall moved down); at the start worse.
+  silodem::studies::StudyResult r = fixture::study(dir.path());
+  // Run 0: at the stop the reversed form is the best fit (a wall moved down); at the start not.
   auto reversed = [](double l, double rms) {
-    return nlohmann::json{{"ok", true}, {"model", "janssen-reversed"}, {"l", {{"value", l}, {"unit", "d"}}},
-                          {"kappa", {{"value", 5.0 / l}, {"unit", "1"}}}, {"rms_residual", {{"value", rms}, {"unit", "mg/d^2"}}},
-                          {"z0", {{"value", 20.6}, {"unit", "d"}}}, {"rho", {{"value", 0.6}, {"unit", "m/d^3"}}}};
+    silodem::studies::FitResult f = fixture::fit(true, l, 0, 20.6, false);
+    f.model = "janssen-reversed";
+    f.rmsResidual = rms;
+    return f;
   };
-  r["runs"][0]["snapshots"][0]["janssen_reversed"] = reversed(31.0, 5.0);
-  r["runs"][0]["snapshots"][1]["janssen_reversed"] = reversed(7.25, 0.05);
-  std::ofstream(resultFile) << r.dump();
+  for (int k : {0, 1}) {
+    silodem::studies::SnapshotResult& s = r.runs[0].snapshots[k];
+    s.janssenReversed = reversed(k == 0 ? 31.0 : 7.25, k == 0 ? 5.0 : 0.05);
+    s.bestFit = silodem::studies::bestFitModel(s.janssen, s.vanelClement, s.janssenReversed);
+  }
+  ASSERT_EQ(r.runs[0].snapshots[1].bestFit, "janssen-reversed");
+  ASSERT_NE(r.runs[0].snapshots[0].bestFit, "janssen-reversed");
+  fixture::write(dir.path(), r);
   RenderStudyOptions opt;
   opt.particles = false;
   renderStudy(dir.path(), opt);
   const std::string html = slurp(dir.path() / "report.html");
   EXPECT_NE(html.find("stop: reversed Janssen: l = 7.25 d"), std::string::npos);
-  EXPECT_EQ(html.find("l = 31 d"), std::string::npos) << "a worse reversed fit was shown";
+  EXPECT_EQ(html.find("l = 31 d"), std::string::npos) << "a reversed fit that is not the best was shown";
 }

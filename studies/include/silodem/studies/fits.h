@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "silodem/studies/results/stress_laws.h"
+
 namespace silodem::studies {
 
 // What the fit is told rather than what it finds. Depth is z0 - z; only points with
@@ -42,13 +44,6 @@ struct ProfileFit {
   double z0 = std::numeric_limits<double>::quiet_NaN();        // echoed from the setup
   double rho = std::numeric_limits<double>::quiet_NaN();       // echoed from the setup
 };
-
-// The two model curves, as functions of depth D = z0 - z (D < 0 gives 0: above the pile).
-double janssenStress(double depth, double rho, double g, double l);
-double vanelClementStress(double depth, double rho, double g, double a, double l);
-// The Janssen balance with the wall friction pointing down (a wall moved down drags the grains
-// instead of carrying them): d sigma/dD = rho g + sigma / l, so the stress grows without bound.
-double reversedJanssenStress(double depth, double rho, double g, double l);
 
 // sigma_zz(z) = rho g l [1 - exp(-(z0 - z)/l)], l free.
 // Uncertainties: covariance (J^T J)^-1 s^2 with s^2 = SSR / (n - p).

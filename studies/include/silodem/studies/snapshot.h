@@ -1,24 +1,20 @@
 #pragma once
 // A snapshot: the state of a run at one moment, kept (particles and contacts) for the
-// displacement statistics and measured into the JSON of SCHEMA.md.
+// displacement statistics, and what was measured on it (results/snapshot_result.h).
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "silodem/engine/simulation.h"
+#include "silodem/studies/results/snapshot_result.h"
+#include "silodem/studies/results/wall_run_result.h"
 #include "silodem/studies/study_config.h"
 
 namespace silodem::studies {
 
 struct Snapshot {
-  std::string label;
-  double time = 0;          // tau since the run began
-  double wallDistance = 0;  // d
+  SnapshotResult measured;
   ParticleArrays particles;
   std::vector<ContactRecord> contacts;
-  double z0 = 0, baseTop = 0, saturation = 0, apparentMass = 0;
-  nlohmann::json json;      // the measured snapshot
 };
 
 // Measures the simulation's current state. `zInitial` (per particle, may be empty) goes to the
@@ -33,8 +29,8 @@ struct SeriesPoint {
 };
 SeriesPoint measureSeriesPoint(const Simulation& sim, const StudyConfig& cfg);
 
-// delta z between two snapshots: histogram and (r, z) map, as JSON.
-nlohmann::json displacementJson(const Snapshot& from, const Snapshot& to, const std::string& label,
+// delta z between two snapshots: histogram and (r, z) map.
+DisplacementResult measureDisplacement(const Snapshot& from, const Snapshot& to, const std::string& label,
                                 const StudyConfig& cfg);
 
 }  // namespace silodem::studies

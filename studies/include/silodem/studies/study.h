@@ -2,12 +2,14 @@
 // A whole study: make (or reuse) the packing, run every wall speed from it, write result.json.
 // Resumable: the run folder holds a checkpoint (checkpoint.h) from which resumeStudy()
 // continues to the same result.
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "silodem/studies/checkpoint.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/results/study_result.h"
 #include "silodem/studies/run_control.h"
 #include "silodem/studies/study_config.h"
 
@@ -26,7 +28,7 @@ struct StudyOptions {
   nlohmann::json appData = nlohmann::json::object();  // kept in the checkpoint for the caller
 };
 
-// Runs the study described by `cfg` (its resolved JSON is `cfgJson`) and writes
+// Runs the study described by `cfg` (validated) and writes
 // outDir/result.json atomically (also after each wall speed, with "complete": false).
 // While it runs, outDir/checkpoint.state holds its latest checkpoint: written at the start,
 // between phases, and every cfg.checkpoint_interval s of wall time within them; removed when
@@ -34,7 +36,7 @@ struct StudyOptions {
 // which the last good checkpoint is still there) / StopRequested (after writing a checkpoint,
 // when options.control.stopRequested said so) / StateFileError (a damaged or mismatched
 // packing file: thrown before anything is written when the cached packing is the problem).
-nlohmann::json runStudy(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& options);
+nlohmann::json runStudy(const StudyConfig& cfg, const StudyOptions& options);
 
 // <outDir>/checkpoint.state
 std::string checkpointPath(const std::string& outDir);
@@ -62,7 +64,7 @@ nlohmann::json checkPackingFile(const std::string& path, const nlohmann::json& c
 // model config, else poured and saved. Returns its path. `checkpoints` and `resume` are
 // handed to pourPacking().
 std::string ensurePacking(const StudyConfig& cfg, const nlohmann::json& cfgJson, const std::string& cacheDir,
-                          const RunControl& control, nlohmann::json* pourInfo,
+                          const RunControl& control, std::optional<PourInfo>* pourInfo,
                           Checkpointer* checkpoints = nullptr, const PhaseResume* resume = nullptr);
 
 }  // namespace silodem::studies

@@ -3,18 +3,17 @@
 // snapshots on the way, stop, relax to quiescence, take the final snapshot.
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "silodem/engine/simulation.h"
 #include "silodem/studies/checkpoint.h"
+#include "silodem/studies/results/wall_run_result.h"
 #include "silodem/studies/run_control.h"
 #include "silodem/studies/study_config.h"
 
 namespace silodem::studies {
 
-struct WallRunResult {
-  nlohmann::json run;      // the `runs[]` entry of SCHEMA.md
-  nlohmann::json summary;  // the `summary.runs[]` entry
+struct WallRunOutcome {
+  WallRunResult run;   // the `runs[]` entry of SCHEMA.md
+  RunSummary summary;  // the `summary.runs[]` entry
   int64_t particleSteps = 0;
 };
 
@@ -22,7 +21,7 @@ struct WallRunResult {
 // With `checkpoints`, writes checkpoints of phase "move" and "relax" as they fall due (their
 // phase JSON carries "run": `tag`; throws StopRequested after one when a stop was requested);
 // with `resume`, continues from such a checkpoint of this run. Throws NumericalFailure.
-WallRunResult runWall(const StudyConfig& cfg, const EngineState& packing, double speed,
+WallRunOutcome runWall(const StudyConfig& cfg, const EngineState& packing, double speed,
                       const std::string& runDir, const std::string& tag, const RunControl& control,
                       Checkpointer* checkpoints = nullptr, const PhaseResume* resume = nullptr);
 
