@@ -1,4 +1,4 @@
-// Head-on collisions against the closed-form damped oscillator (physics.md, analytic checks).
+// Head-on collisions against the closed-form damped oscillator (docs/physics.md, "Closed-form checks").
 #include <gtest/gtest.h>
 
 #include <cmath>

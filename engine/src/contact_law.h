@@ -1,5 +1,5 @@
 #pragma once
-// The Silbert spring-dashpot law (physics.md) as one inline function, shared by pairs, walls
+// The Silbert spring-dashpot law (docs/physics.md) as one inline function, shared by pairs, walls
 // and the measurement pass. The normal law and whether friction exists are template
 // parameters, so a frictionless or Hookean scene compiles to a loop without the unused work.
 #include <cmath>

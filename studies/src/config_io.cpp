@@ -250,7 +250,7 @@ void intWithin(const std::string& field, long long v, long long lo, long long hi
   if (v > hi) throw ConfigError(field, std::to_string(v), "an integer <= " + std::to_string(hi));
 }
 
-// Time-step limits of the Silbert law (physics.md). Two masses meet in one scene: equal grains
+// Time-step limits of the Silbert law (docs/physics.md). Two masses meet in one scene: equal grains
 // (m_eff = m/2) and a grain on the wall or the immobile base (m_eff = m = 1); each limit is
 // taken at whichever is stricter. For Hertz the force factor sqrt(delta/d_ref) scales both the
 // stiffness and the damping; it is at most max(1, sqrt(max_overlap/d_ref)) before a run stops.

@@ -1,4 +1,4 @@
-// Measurements on a packing state; see measurements.h for the definitions and physics.md for
+// Measurements on a packing state; see measurements.h for the definitions and docs/physics.md for
 // where they come from.
 #include "silodem/studies/measurements.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the Silbert spring-dashpot contact law (physics.md, "Contact model").
+// Parameters of the Silbert spring-dashpot contact law (docs/physics.md, "Contact law").
 // The engine never parses strings: studies/ and app/ validate and fill this struct.
 
 namespace silodem {

@@ -1,6 +1,6 @@
 #pragma once
 // Prescribed motion of the cylindrical side wall along z: piecewise-constant velocity.
-// The base never moves (physics.md, "Wall program").
+// The base never moves (docs/physics.md, "Container").
 #include <vector>
 
 namespace silodem {

@@ -1,6 +1,6 @@
 #pragma once
 // Least-squares fits of a vertical stress profile sigma_zz(z) to the Janssen and the
-// Vanel-Clement forms (physics.md, "Measurements"). Plain functions: arrays and a typed setup
+// Vanel-Clement forms (docs/physics.md, "Measurements"). Plain functions: arrays and a typed setup
 // in, a result out; a fit that cannot be made returns ok = false and says why, it never throws.
 #include <limits>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Measurements on one state of a packing (physics.md, "Measurements"): height, bulk packing
+// Measurements on one state of a packing (docs/physics.md, "Measurements"): height, bulk packing
 // fraction, virial stress in slabs, saturation stress, apparent mass, zeta histograms, and
 // displacements between two states. Plain functions on a read-only view; every result carries
 // the bounds it used so that the JSON can say where each number comes from.

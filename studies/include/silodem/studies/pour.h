@@ -1,5 +1,5 @@
 #pragma once
-// Making the initial packing by pouring (method P1, physics.md): grains inserted at random
+// Making the initial packing by pouring (method P1, docs/physics.md): grains inserted at random
 // non-overlapping positions in a region that rises with the pile, at a steady rate, onto a
 // rough base; then settling to quiescence.
 #include <cstdint>

@@ -17,7 +17,7 @@ struct ModelConfig {
   double max_overlap = 0.1;  // d: a run whose overlap exceeds this stops as numerically wrong
 };
 
-// How the initial packing is made (method P1 pour, physics.md).
+// How the initial packing is made (method P1 pour, docs/physics.md).
 struct PackingConfig {
   int n = 3000;                  // mobile grains
   double radius = 5;             // cylinder radius R, d
