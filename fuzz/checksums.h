@@ -6,21 +6,14 @@
 #include <cstring>
 #include <string>
 
-namespace silodem::fuzz {
+#include "silodem/studies/state_file.h"
 
-inline uint64_t fnv1a(const char* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+namespace silodem::fuzz {
 
 // The last 8 bytes become the checksum of those before them (state files, checkpoints).
 inline void fixTrailingChecksum(std::string& b) {
   if (b.size() < 8) return;
-  const uint64_t h = fnv1a(b.data(), b.size() - 8);
+  const uint64_t h = studies::stateChecksum(b.data(), b.size() - 8);
   std::memcpy(&b[b.size() - 8], &h, 8);
 }
 

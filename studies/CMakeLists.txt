@@ -3,6 +3,7 @@
 # rest of studies/: render links this and nothing else of studies.
 add_library(silodem_results STATIC
   src/json_units.cpp
+  src/results/number_text.cpp
   src/results/snapshot_result.cpp
   src/results/stress_laws.cpp
   src/results/study_result.cpp
@@ -27,12 +28,9 @@ add_library(silodem_studies
   src/tradeoff.cpp
   src/strict_json.cpp
   src/config_bounds.cpp
+  src/config_io.cpp
+  src/presets.cpp
 )
-foreach(f config_io presets)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${f}.cpp)
-    target_sources(silodem_studies PRIVATE src/${f}.cpp)
-  endif()
-endforeach()
 target_include_directories(silodem_studies PUBLIC include PRIVATE src)
 target_link_libraries(silodem_studies PUBLIC silodem_results silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(silodem_studies PRIVATE -Wall -Wextra)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cell_grid.h"
+#include "silodem/engine/cell_grid.h"
 
 namespace silodem {
 

@@ -1,6 +1,6 @@
 #include "spatial_order.h"
 
-#include "cell_grid.h"
+#include "silodem/engine/cell_grid.h"
 
 namespace silodem {
 

@@ -1,5 +1,7 @@
 #include "number_text.h"
 
+#include "silodem/studies/results/number_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,10 +10,7 @@
 namespace silodem::render::detail {
 
 std::string fmt(double v, int significant) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
-  return buf;
+  return std::isfinite(v) ? studies::formatNumber(v, significant) : "n/a";
 }
 
 std::vector<std::string> tickLabels(const std::vector<double>& ticks, double step) {

@@ -6,7 +6,8 @@
 
 namespace silodem::render::detail {
 
-// `significant` digits, %g style; "n/a" for NaN and infinities, so a missing value reads as one.
+// studies::formatNumber (one formatter for the whole code), with "n/a" for NaN and infinities so
+// that a missing value reads as one in a figure.
 std::string fmt(double v, int significant = 3);
 
 // Labels of linear-axis ticks `step` apart: the fewest digits at which every label reads back

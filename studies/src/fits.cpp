@@ -1,6 +1,7 @@
 // Janssen and Vanel-Clement fits of sigma_zz(depth) by Levenberg-Marquardt (Eigen's MINPACK
 // port). The decay length is searched as u = log l so that no trial step can make l <= 0;
 // uncertainties are computed afterwards in the physical parameters (a, l).
+#include "silodem/studies/results/number_text.h"
 #include "silodem/studies/fits.h"
 
 #include <Eigen/Dense>
@@ -10,7 +11,6 @@
 #include <cmath>
 #include <initializer_list>
 #include <numeric>
-#include <sstream>
 
 namespace silodem::studies {
 
@@ -27,12 +27,7 @@ constexpr double kCollapseFactor = 1e-3;
 constexpr double kMaxReversedExponent = 700;
 const char* const kSingular = "parameters not determined by the data (singular J^T J)";
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return formatNumber(v, 6); }
 
 // 1 - exp(-x) without cancellation for small x.
 double oneMinusExp(double x) { return -std::expm1(-x); }

@@ -1,5 +1,6 @@
 // Measurements on a packing state; see measurements.h for the definitions and docs/physics.md for
 // where they come from.
+#include "silodem/studies/results/number_text.h"
 #include "silodem/studies/measurements.h"
 
 #include <algorithm>
@@ -19,12 +20,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Below this distance from the axis a particle has no usable radial direction.
 constexpr double kAxisEpsilon = 1e-9;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return formatNumber(v, 10); }
 
 [[noreturn]] void badOption(const std::string& field, double value, const std::string& allowed) {
   throw std::invalid_argument(field + " = " + num(value) + " is out of range (allowed: " +

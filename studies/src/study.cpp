@@ -32,8 +32,7 @@ nlohmann::json packingKey(const nlohmann::json& cfgJson) {
 }
 
 std::string hashHex(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) { h ^= c; h *= 1099511628211ull; }
+  const uint64_t h = stateChecksum(s.data(), s.size());
   char b[20];
   std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
   return b;

@@ -19,7 +19,8 @@ struct StateFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// FNV-1a 64 of the bytes: the checksum that closes state and checkpoint files.
+// FNV-1a 64 of the bytes: the one checksum of the code. It closes state and checkpoint files
+// and names configs and packings (study.h configHash, packingFile).
 uint64_t stateChecksum(const char* data, size_t n);
 
 std::string encodeState(const EngineState& state, const nlohmann::json& header);
