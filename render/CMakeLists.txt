@@ -38,7 +38,13 @@ add_library(silodem_render STATIC
   src/png_output.cpp
   src/report_html.cpp
   src/snapshot_csv.cpp
+  src/study_figure_text.cpp
+  src/study_particle_figures.cpp
   src/study_renderer.cpp
+  src/study_report.cpp
+  src/study_series_figures.cpp
+  src/study_stress_figures.cpp
+  src/study_sweep_figures.cpp
   src/study_result.cpp
   src/text_style.cpp
   src/tradeoff_result.cpp
