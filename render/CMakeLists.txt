@@ -23,7 +23,9 @@ if(NOT TARGET nlohmann_json::nlohmann_json)
 endif()
 
 add_library(silodem_render STATIC
+  src/chart_dashes.cpp
   src/chart_figure.cpp
+  src/chart_ticks.cpp
   src/colour.cpp
   src/gl_overrides.c
   src/histogram_figure.cpp

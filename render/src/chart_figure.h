@@ -14,6 +14,8 @@
 
 #include "silodem/render/line_plot_figure.h"
 #include "silodem/render/plot_frame.h"
+#include "chart_dashes.h"
+#include "chart_ticks.h"
 #include "text_style.h"
 
 namespace silodem::render::detail {
@@ -95,23 +97,6 @@ class ChartFigure {
   int labelled_ = 0;
   int series_ = 0;  // unique column names
 };
-
-// Breaks a polyline into a dash pattern: NaN points separate the pieces, which vtkPlotLine
-// draws as gaps. Lengths are in pixels of a plot area of `pixels` (x, y) spanning `range`
-// (xlo, xhi, ylo, yhi; log axes measured in decades). Solid and None come back unchanged.
-void dashCurve(const std::vector<double>& x, const std::vector<double>& y, LineStyle style,
-               double lineWidth, const std::array<double, 4>& range, bool logX, bool logY,
-               double pixelsX, double pixelsY, std::vector<double>& outX, std::vector<double>& outY);
-
-// Tick positions and labels at round steps (1, 2, 2.5, 5 x 10^k) inside [lo, hi], as many as
-// fit along `pixels` at this font size. For linear axes.
-void niceTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, bool horizontal);
-
-// Log axes: a tick and grid line at every 1..9 x 10^k inside [lo, hi], labels at 1, 2 and 5 x
-// 10^k while they fit along `pixels` at this font size, else at every (second, third, ...) decade.
-// Plain numbers ("0.05", "200") when every label lies in [1e-3, 1e4], else powers of ten.
-// Nothing below `from`, and no label just above it (where the caller labels `from` itself).
-void logTicks(vtkAxis* axis, double lo, double hi, double pixels, int font, bool horizontal, double from = 0.0);
 
 // Lays the chart out inside the image with margins (FILL_RECT), axes drawn even when empty.
 void placeChart(vtkChart* chart, int width, int height);
