@@ -4,6 +4,7 @@
 add_library(silodem_results STATIC
   src/json_units.cpp
   src/results/number_text.cpp
+  src/results/replica_stats.cpp
   src/results/snapshot_result.cpp
   src/results/stress_laws.cpp
   src/results/study_result.cpp

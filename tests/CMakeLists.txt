@@ -13,6 +13,7 @@ endfunction()
 silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp test_neighbor.cpp
              test_threads.cpp test_statics.cpp test_extra_work.cpp test_team_chooser.cpp)
 silodem_test(test_fits test_fits.cpp)
+silodem_test(test_results test_results.cpp)
 silodem_test(test_measurements test_measurements.cpp)
 silodem_test(test_config test_config.cpp test_strict_json.cpp test_config_bounds.cpp)
 silodem_test(test_stability test_stability.cpp)

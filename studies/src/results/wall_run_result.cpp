@@ -148,20 +148,27 @@ RunSummary runSummary(const WallRunResult& run) {
   return sum;
 }
 
+const std::vector<HeadlineField>& headlineFields() {
+  static const std::vector<HeadlineField> fields{
+      {"initial_saturation_stress", "mg/d^2", &RunSummary::initialSaturationStress},
+      {"min_saturation_stress", "mg/d^2", &RunSummary::minSaturationStress},
+      {"min_saturation_wall_distance", "d", &RunSummary::minSaturationWallDistance},
+      {"stop_saturation_stress", "mg/d^2", &RunSummary::stopSaturationStress},
+      {"final_saturation_stress", "mg/d^2", &RunSummary::finalSaturationStress},
+      {"initial_apparent_mass", "1", &RunSummary::initialApparentMass},
+      {"final_apparent_mass", "1", &RunSummary::finalApparentMass},
+      {"final_kappa", "1", &RunSummary::finalKappa},
+      {"final_l", "d", &RunSummary::finalL},
+      {"height_change_percent", "%", &RunSummary::heightChangePercent}};
+  return fields;
+}
+
 json toJson(const RunSummary& s) {
-  return {{"label", s.label},
-          {"wall_velocity", quantity(s.wallVelocity, "d/tau")},
-          {"move_distance", quantity(s.moveDistance, "d")},
-          {"initial_saturation_stress", quantity(s.initialSaturationStress, "mg/d^2")},
-          {"min_saturation_stress", quantity(s.minSaturationStress, "mg/d^2")},
-          {"min_saturation_wall_distance", quantity(s.minSaturationWallDistance, "d")},
-          {"stop_saturation_stress", quantity(s.stopSaturationStress, "mg/d^2")},
-          {"final_saturation_stress", quantity(s.finalSaturationStress, "mg/d^2")},
-          {"initial_apparent_mass", quantity(s.initialApparentMass, "1")},
-          {"final_apparent_mass", quantity(s.finalApparentMass, "1")},
-          {"final_kappa", quantity(s.finalKappa, "1")},
-          {"final_l", quantity(s.finalL, "d")},
-          {"height_change_percent", quantity(s.heightChangePercent, "%")}};
+  json j = {{"label", s.label},
+            {"wall_velocity", quantity(s.wallVelocity, "d/tau")},
+            {"move_distance", quantity(s.moveDistance, "d")}};
+  for (const HeadlineField& f : headlineFields()) j[f.key] = quantity(s.*f.member, f.unit);
+  return j;
 }
 
 RunSummary runSummaryFromJson(const json& j) {
@@ -169,16 +176,7 @@ RunSummary runSummaryFromJson(const json& j) {
   s.label = readMember<std::string>(j, "label");
   s.wallVelocity = readQuantity(j, "wall_velocity");
   s.moveDistance = readQuantity(j, "move_distance");
-  s.initialSaturationStress = readQuantity(j, "initial_saturation_stress");
-  s.minSaturationStress = readQuantity(j, "min_saturation_stress");
-  s.minSaturationWallDistance = readQuantity(j, "min_saturation_wall_distance");
-  s.stopSaturationStress = readQuantity(j, "stop_saturation_stress");
-  s.finalSaturationStress = readQuantity(j, "final_saturation_stress");
-  s.initialApparentMass = readQuantity(j, "initial_apparent_mass");
-  s.finalApparentMass = readQuantity(j, "final_apparent_mass");
-  s.finalKappa = readQuantity(j, "final_kappa");
-  s.finalL = readQuantity(j, "final_l");
-  s.heightChangePercent = readQuantity(j, "height_change_percent");
+  for (const HeadlineField& f : headlineFields()) s.*f.member = readQuantity(j, f.key);
   return s;
 }
 

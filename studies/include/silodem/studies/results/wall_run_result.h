@@ -52,6 +52,15 @@ struct RunSummary {
   double heightChangePercent = kNoValue;            // %
 };
 
+// A headline number of a wall run: its key in JSON, its unit and where RunSummary keeps it.
+struct HeadlineField {
+  const char* key;
+  const char* unit;
+  double RunSummary::*member;
+};
+// Every headline number of RunSummary, in the order of SCHEMA.md.
+const std::vector<HeadlineField>& headlineFields();
+
 // The headline numbers of a finished run: the minimum of the saturation stress while moving,
 // and the start, stop and relaxed snapshots' values.
 RunSummary runSummary(const WallRunResult& run);

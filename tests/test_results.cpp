@@ -1,0 +1,197 @@
+// The typed results: one JSON pair per type that gives back what went in, the best-fit choice,
+// and the statistics over replicas, on hand-made values whose answers are known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "silodem/studies/json_units.h"
+#include "silodem/studies/results/replica_stats.h"
+#include "silodem/studies/results/study_result.h"
+
+using namespace silodem::studies;
+
+namespace {
+
+FitResult okFit(const std::string& model, double l, double rms, int points) {
+  FitResult f;
+  f.ok = true;
+  f.model = model;
+  f.l = l;
+  f.lErr = 0.1;
+  f.kappa = 5.0 / l;
+  f.kappaErr = 0.01;
+  f.a = model == "vanel-clement" ? 2.0 : kNoValue;
+  f.aErr = model == "vanel-clement" ? 0.2 : kNoValue;
+  f.rmsResidual = rms;
+  f.points = points;
+  f.depthMin = 0;
+  f.depthMax = 12;
+  f.z0 = 20;
+  f.rho = 1.1;
+  return f;
+}
+
+SnapshotResult snapshot(const std::string& label, double saturation) {
+  SnapshotResult s;
+  s.label = label;
+  s.time = 1.5;
+  s.wallDistance = 0.25;
+  s.particlesFile = "snapshots/" + label + ".csv";
+  s.baseTop = 2;
+  s.height = 20;
+  s.heightDefinition = "mean top layer";
+  s.packingFraction = 0.58;
+  s.density = 1.1;
+  s.packingFractionMethod = "exact";
+  s.bulkRegion = {3, 4, 15};
+  s.stress = {{3.5, 4.5}, {10, NAN}, {5, 6}, {40, 41}, 1.0, "virial-slab"};
+  s.saturationStress = saturation;
+  s.saturationSpread = 0.3;
+  s.saturationDepthMin = 8;
+  s.saturationDepthMax = 14;
+  s.apparentMass = 0.6;
+  s.baseLoad = 1800;
+  s.janssen = okFit("janssen", 8, 0.2, 14);
+  s.vanelClement = okFit("vanel-clement", 7, 0.15, 14);
+  s.janssenReversed.model = "janssen-reversed";
+  s.janssenReversed.reason = "did not converge";
+  s.bestFit = bestFitModel(s.janssen, s.vanelClement, s.janssenReversed);
+  s.zeta.binEdges = {0, 0.5, 1};
+  s.zeta.bulk = {10, 5};
+  s.zeta.wall = {1, 2};
+  s.zeta.wallTop = {0, 3};
+  s.zeta.coulombBulk = 0.01;
+  s.kineticEnergyPerParticle = 1e-9;
+  s.maxOverlap = 0.004;
+  return s;
+}
+
+}  // namespace
+
+TEST(Results, StudyResultRoundTripsThroughItsJson) {
+  StudyResult r;
+  r.study = "upward-sweep";
+  r.preset = "quick";
+  r.config = {{"packing", {{"radius", 5}}}};
+  r.provenance = {"0.1.0", "abc", "Release", "2026-01-01T00:00:00Z", 2, "2026-01-01T00:01:00Z", 60, 2e6, 120000000, 1};
+  r.packing = PackingResult{"/tmp/p.state", 3000, 200, PourInfo{200, 9000000, 62, 30, 1e-8, 12}, snapshot("packing", 14)};
+  WallRunResult run;
+  run.label = "v_s=+0.1";
+  run.tag = "run0";
+  run.wallVelocity = 0.1;
+  run.moveTime = 20;
+  run.moveDistance = 2;
+  run.relaxTime = 5;
+  run.relaxedToThreshold = true;
+  run.snapshots = {snapshot("start", 14), snapshot("stop", 11), snapshot("relaxed", 12)};
+  run.series = {{0, 1, 2}, {0, 0.1, 0.1}, {0.6, 0.55, NAN}, {14, 11.5, 12}, {20, 20.1, 20.1}, {1e-3, 1e-3, 1e-9},
+                {"move", "move", "relax"}};
+  DisplacementResult d;
+  d.label = "movement";
+  d.from = "start";
+  d.to = "stop";
+  d.histogramEdges = {-1, 0, 1};
+  d.histogramCounts = {4, 5};
+  d.rEdges = {0, 5};
+  d.zEdges = {10, 12, 14};
+  d.meanDz = {{0.1}, {NAN}};
+  d.mapCounts = {{3}, {0}};
+  run.displacements = {d, d};
+  r.runs = {run};
+  r.summaries = {runSummary(run)};
+  const nlohmann::json j = toJson(r);
+  EXPECT_EQ(j["schema_version"], kResultSchemaVersion);
+  const StudyResult back = studyResultFromJson(j);
+  EXPECT_EQ(toJson(back).dump(), j.dump());  // as files: NaN is null in both
+  EXPECT_TRUE(std::isnan(back.runs[0].series.apparentMass[2]));
+  EXPECT_TRUE(std::isnan(back.runs[0].displacements[0].meanDz[1][0]));
+  EXPECT_EQ(back.packing->pour->particleSteps, 9000000);
+}
+
+TEST(Results, RunSummaryTakesTheMovingMinimumAndTheRelaxedFit) {
+  WallRunResult run;
+  run.label = "v_s=+0.1";
+  run.wallVelocity = 0.1;
+  run.snapshots = {snapshot("start", 14), snapshot("stop", 11), snapshot("relaxed", 12)};
+  run.snapshots[2].height = 20.5;
+  // The relaxation's 9 is lower but not moving; NaN samples are skipped.
+  run.series = {{0, 1, 2, 3}, {0, 0.1, 0.2, 0.2}, {1, 1, 1, 1}, {14, NAN, 10.5, 9}, {20, 20, 20, 20}, {0, 0, 0, 0},
+                {"move", "move", "move", "relax"}};
+  const RunSummary s = runSummary(run);
+  EXPECT_EQ(s.minSaturationStress, 10.5);
+  EXPECT_EQ(s.minSaturationWallDistance, 0.2);
+  EXPECT_EQ(s.stopSaturationStress, 11);
+  EXPECT_EQ(s.finalSaturationStress, 12);
+  EXPECT_EQ(s.finalL, 8);
+  EXPECT_DOUBLE_EQ(s.heightChangePercent, 2.5);
+  run.snapshots[2].janssen.ok = false;
+  EXPECT_TRUE(std::isnan(runSummary(run).finalKappa));
+}
+
+TEST(Results, BestFitComparesResidualsPerDegreeOfFreedom) {
+  // Vanel-Clement's 0.15 over 14 points with 2 parameters: 0.15 sqrt(14/12) = 0.162; Janssen's
+  // 0.16 with 1: 0.16 sqrt(14/13) = 0.166. Vanel-Clement is better, but only just.
+  EXPECT_EQ(bestFitModel(okFit("janssen", 8, 0.16, 14), okFit("vanel-clement", 7, 0.15, 14), FitResult{}),
+            "vanel-clement");
+  // 0.155 sqrt(14/13) = 0.1609 < 0.162: the extra parameter does not pay for itself.
+  EXPECT_EQ(bestFitModel(okFit("janssen", 8, 0.155, 14), okFit("vanel-clement", 7, 0.15, 14), FitResult{}),
+            "janssen");
+  EXPECT_EQ(bestFitModel(FitResult{}, FitResult{}, okFit("janssen-reversed", 6, 3, 10)), "janssen-reversed");
+  EXPECT_EQ(bestFitModel(FitResult{}, FitResult{}, FitResult{}), "none");
+}
+
+TEST(Results, ReplicaStatIsTheMeanAndStandardErrorOfTheFiniteValues) {
+  const ReplicaStat s = replicaStat({1, 2, 3, 6, NAN});
+  EXPECT_EQ(s.count, 4);
+  EXPECT_DOUBLE_EQ(s.mean, 3);
+  // Sample variance (4 + 1 + 0 + 9) / 3 = 14/3; standard error sqrt(14/3 / 4).
+  EXPECT_DOUBLE_EQ(s.sem, std::sqrt(14.0 / 12.0));
+  EXPECT_EQ(s.values.size(), 5u);
+  const ReplicaStat one = replicaStat({2.5});
+  EXPECT_EQ(one.mean, 2.5);
+  EXPECT_TRUE(std::isnan(one.sem));
+  const ReplicaStat none = replicaStat({NAN, NAN});
+  EXPECT_EQ(none.count, 0);
+  EXPECT_TRUE(std::isnan(none.mean));
+  const ReplicaStat back = replicaStatFromJson(toJson(s, "1"));
+  EXPECT_EQ(back.mean, s.mean);
+  EXPECT_EQ(back.sem, s.sem);
+  EXPECT_TRUE(std::isnan(back.values[4]));
+}
+
+TEST(Results, SpeedSummaryAndSeriesBandOverReplicas) {
+  RunSummary a, b;
+  a.label = b.label = "v_s=+0.1";
+  a.wallVelocity = b.wallVelocity = 0.1;
+  a.finalKappa = 0.40;
+  b.finalKappa = 0.44;
+  const SpeedSummary s = summarizeSpeed({a, b});
+  EXPECT_EQ(s.replicas, 2);
+  EXPECT_DOUBLE_EQ(s[&RunSummary::finalKappa].mean, 0.42);
+  EXPECT_NEAR(s[&RunSummary::finalKappa].sem, 0.02, 1e-15);  // |a - b| / 2 for two values
+  EXPECT_EQ(toJson(speedSummaryFromJson(toJson(s))).dump(), toJson(s).dump());
+
+  SeriesResult x{{0, 1, 2, 3}, {0, 0.1, 0.2, 0.2}, {0.5, 0.4, 0.3, 0.3}, {10, 9, 8, 8}, {}, {}, {"move", "move", "move", "relax"}};
+  SeriesResult y = x;
+  y.apparentMass = {0.7, 0.6, 0.5, 0.5};
+  y.phase = {"move", "move", "relax", "relax"};  // a shorter movement: the band keeps two samples
+  const SeriesBand band = seriesBand({&x, &y});
+  ASSERT_EQ(band.wallDistance.size(), 2u);
+  EXPECT_DOUBLE_EQ(band.apparentMassMean[1], 0.5);
+  EXPECT_NEAR(band.apparentMassSem[1], 0.1, 1e-15);
+  EXPECT_DOUBLE_EQ(band.saturationSem[0], 0);
+}
+
+TEST(Results, AMalformedPieceIsNamed) {
+  nlohmann::json j = toJson(snapshot("stop", 11));
+  j["janssen"].erase("kappa");
+  try {
+    snapshotFromJson(j);
+    FAIL();
+  } catch (const ResultFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("janssen.\"kappa\" is missing"), std::string::npos) << e.what();
+  }
+  j = toJson(snapshot("stop", 11));
+  j["saturation_stress"]["value"] = "high";
+  EXPECT_THROW(snapshotFromJson(j), ResultFormatError);
+}
