@@ -157,7 +157,9 @@ bool ChartFigure::addCurve(const Curve& curve, std::size_t index) {
   }
   item.curve.x.clear();
   item.curve.y.clear();
+  item.curve.yErr.clear();
   item.curve.colour = curve.colour.value_or(paletteColour(index));
+  std::vector<double> err;  // of the kept points
   const std::size_t n = std::min(curve.x.size(), curve.y.size());
   for (std::size_t i = 0; i < n; ++i)
     if (plottable(curve.x[i], frame_.logX) && plottable(curve.y[i], frame_.logY)) {
@@ -167,8 +169,10 @@ bool ChartFigure::addCurve(const Curve& curve, std::size_t index) {
       bounds_[1] = std::max(bounds_[1], curve.x[i]);
       bounds_[2] = std::min(bounds_[2], curve.y[i]);
       bounds_[3] = std::max(bounds_[3], curve.y[i]);
+      err.push_back(i < curve.yErr.size() ? curve.yErr[i] : kNaN);
     }
   if (item.curve.x.empty()) return false;
+  if (!curve.yErr.empty()) addUncertainty(curve, item.curve, err);
   // A lone point cannot draw a line: show it as a marker.
   if (item.curve.marker == Marker::None &&
       (item.curve.line == LineStyle::None || item.curve.x.size() == 1))
@@ -177,6 +181,42 @@ bool ChartFigure::addCurve(const Curve& curve, std::size_t index) {
   ++curves_;
   if (!curve.label.empty()) ++labelled_;
   return true;
+}
+
+void ChartFigure::addUncertainty(const Curve& curve, const Curve& kept, const std::vector<double>& err) {
+  Item band;
+  band.area = true;
+  band.opacity = 0.22;
+  band.curve.colour = kept.colour;
+  for (std::size_t i = 0; i < kept.x.size(); ++i) {
+    const double e = err[i];
+    if (!(std::isfinite(e) && e > 0)) {
+      if (curve.errorBand) {  // the band narrows to the curve there
+        band.curve.x.push_back(kept.x[i]);
+        band.curve.y.push_back(kept.y[i]);
+        band.lower.push_back(kept.y[i]);
+      }
+      continue;
+    }
+    const double lo = kept.y[i] - e, hi = kept.y[i] + e;
+    // On a log axis a bar reaching zero or below is cut at the curve: that side is no scale.
+    const double shownLo = plottable(lo, frame_.logY) ? lo : kept.y[i];
+    bounds_[2] = std::min(bounds_[2], shownLo);
+    bounds_[3] = std::max(bounds_[3], hi);
+    if (curve.errorBand) {
+      band.curve.x.push_back(kept.x[i]);
+      band.curve.y.push_back(hi);
+      band.lower.push_back(shownLo);
+      continue;
+    }
+    Item bar;
+    bar.curve.colour = kept.colour;
+    bar.curve.lineWidth = std::max(1.5f, 0.6f * kept.lineWidth);
+    bar.curve.x = {kept.x[i], kept.x[i]};
+    bar.curve.y = {shownLo, hi};
+    items_.push_back(std::move(bar));
+  }
+  if (curve.errorBand && band.curve.x.size() >= 2) items_.push_back(std::move(band));
 }
 
 bool ChartFigure::addArea(const std::vector<double>& x, const std::vector<double>& y, double base,
@@ -273,7 +313,7 @@ void ChartFigure::buildArea(const Item& a) {
   const std::string sx = "ax" + std::to_string(id), slo = "alo" + std::to_string(id),
                     shi = "ahi" + std::to_string(id);
   table->AddColumn(column(sx, a.curve.x));
-  table->AddColumn(column(slo, std::vector<double>(a.curve.x.size(), a.base)));
+  table->AddColumn(column(slo, a.lower.empty() ? std::vector<double>(a.curve.x.size(), a.base) : a.lower));
   table->AddColumn(column(shi, a.curve.y));
   auto* area = vtkPlotArea::SafeDownCast(chart_->AddPlot(vtkChart::AREA));
   if (!area) return;

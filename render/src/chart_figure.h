@@ -69,8 +69,11 @@ class ChartFigure {
     bool area = false;
     bool legendOnly = false;
     double base = 0.0;      // area only
+    std::vector<double> lower;  // area only: a lower edge per point instead of `base`
     double opacity = 1.0;   // area only
   };
+  // The error bars or band of `curve` (filtered as `kept`, its finite points) as items.
+  void addUncertainty(const Curve& curve, const Curve& kept, const std::vector<double>& err);
   void buildCurve(const Curve& c);
   void buildArea(const Item& a);
   void buildLegendProxy(const Curve& c);

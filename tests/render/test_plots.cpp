@@ -157,3 +157,25 @@ TEST(ImageMap, MeanDisplacementWithEmptyBins) {
   renderImageMap(nothing, opt, dir.path() / "empty.png", &context());
   EXPECT_FALSE(inspectPng(dir.path() / "empty.png").uniform);
 }
+
+TEST(LinePlot, ErrorBarsAndBandsAddInkWhereTheUncertaintyIs) {
+  TempDir dir("errors");
+  Curve plain{"mean", {1, 2, 3, 4}, {1.0, 1.5, 1.2, 1.4}, kRed, LineStyle::Solid, Marker::Circle};
+  Curve bars = plain;
+  bars.yErr = {0.3, kNaN, 0.4, 0.0};  // two bars: NaN and 0 mean none
+  Curve band = plain;
+  band.yErr = {0.3, 0.3, 0.4, 0.3};
+  band.errorBand = true;
+  PlotFrame frame;
+  frame.title = "mean and standard error";
+  const Rgb kPink{245, 196, 196};  // kRed at 22 % over white
+  auto ink = [&](const Curve& c, const std::string& name) {
+    const fs::path png = dir.path() / name;
+    renderLinePlot({c}, frame, png, &context());
+    return inspectPng(png, {kRed, kPink}, 30.0);
+  };
+  const ImageStats p = ink(plain, "plain.png"), b = ink(bars, "bars.png"), d = ink(band, "band.png");
+  EXPECT_GT(b.fractions[0], p.fractions[0] * 1.02) << "the bars add red";
+  EXPECT_LT(p.fractions[1], 1e-3);
+  EXPECT_GT(d.fractions[1], 0.02) << "the band is a translucent fill";
+}

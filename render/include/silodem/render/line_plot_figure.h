@@ -25,6 +25,11 @@ struct Curve {
   float lineWidth = 3.0f;   // pixels at 1200 x 900, scaled with the figure
   // A key for a style (e.g. "Janssen fit" dotted, grey): shown in the legend only; x, y unused.
   bool legendOnly = false;
+  // Uncertainty of each y (e.g. the standard error over replicas), same length as y; empty for
+  // none, NaN or 0 where a point has none. Drawn as error bars, or as a translucent band
+  // y +- yErr behind the curve when `errorBand`. The axes always include it.
+  std::vector<double> yErr = {};
+  bool errorBand = false;
 };
 
 // Writes the chart to `png` (PNG, frame.width x frame.height). Curves without a single finite
