@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "silodem/studies/atomic_file.h"
+#include "silodem/studies/json_units.h"
+#include "silodem/studies/results/study_result.h"
 #include "silodem/studies/strict_json.h"
 
 namespace silodem::app {
@@ -77,18 +79,11 @@ void checkCsv(const fs::path& csv, long long expectedRows) {
                     " grains (a truncated file?)");
 }
 
-const json& field(const json& j, const char* key, json::value_t type, const fs::path& file, const std::string& where) {
+const json& field(const json& j, const char* key, json::value_t type, const fs::path& file) {
   auto it = j.find(key);
   if (it == j.end() || it->type() != type)
-    refuse(file, where + key + " must be " + (type == json::value_t::array ? "an array" : type == json::value_t::object ? "an object" : "a string"));
+    refuse(file, std::string(key) + " must be " + (type == json::value_t::object ? "an object" : "a string"));
   return *it;
-}
-
-void checkSnapshot(const json& snap, const fs::path& dir, const fs::path& file, const std::string& where,
-                   long long rows) {
-  if (!snap.is_object()) refuse(file, where + " must be an object");
-  const json& csv = field(snap, "particles_file", json::value_t::string, file, where + ".");
-  checkCsv(dir / csv.get<std::string>(), rows);
 }
 
 }  // namespace
@@ -105,29 +100,26 @@ void checkRenderInput(const std::string& dirName) {
     refuse(file, std::string("not a readable silodem result: ") + e.what());
   }
   if (!r.is_object()) refuse(file, std::string("holds a JSON ") + r.type_name() + ", not a silodem result object");
-  const std::string study = field(r, "study", json::value_t::string, file, "").get<std::string>();
-  field(r, "config", json::value_t::object, file, "");
+  const std::string study = field(r, "study", json::value_t::string, file).get<std::string>();
+  field(r, "config", json::value_t::object, file);
   if (study == "tradeoff") return;  // a grid of runs with no snapshots (tradeoff.h)
-  // A run stopped before its packing was measured has neither yet; with one, the other.
-  long long grains = -1;
-  if (r.contains("packing")) {
-    const json& p = field(r, "packing", json::value_t::object, file, "");
-    if (!p.value("n_mobile", json()).is_number_integer() || !p.value("n_base", json()).is_number_integer())
-      refuse(file, "packing.n_mobile and packing.n_base must be integers");
-    grains = p["n_mobile"].get<long long>() + p["n_base"].get<long long>();
-    checkSnapshot(field(p, "snapshot", json::value_t::object, file, "packing."), dir, file, "packing.snapshot", grains);
+  studies::StudyResult result;
+  try {
+    result = studies::studyResultFromJson(r);
+  } catch (const studies::ResultFormatError& e) {
+    refuse(file, std::string("not a silodem result this build reads: ") + e.what());
   }
-  if (r.contains("runs")) {
-    const json& runs = field(r, "runs", json::value_t::array, file, "");
-    for (size_t i = 0; i < runs.size(); ++i) {
-      const std::string where = "runs[" + std::to_string(i) + "]";
-      if (!runs[i].is_object()) refuse(file, where + " must be an object");
-      const json& snaps = field(runs[i], "snapshots", json::value_t::array, file, where + ".");
-      for (size_t k = 0; k < snaps.size(); ++k)
-        checkSnapshot(snaps[k], dir, file, where + ".snapshots[" + std::to_string(k) + "]", grains);
-    }
-  } else if (grains >= 0) {
-    refuse(file, "has a packing but no runs array");
+  // Every snapshot's CSV, with one row a grain of its replica's packing.
+  std::vector<long long> grains;
+  for (const studies::PackingResult& p : result.packings) {
+    grains.push_back(p.nMobile + p.nBase);
+    checkCsv(dir / p.snapshot.particlesFile, grains.back());
+  }
+  for (size_t i = 0; i < result.runs.size(); ++i) {
+    const int k = result.runReplica[i];
+    if (k < 0 || static_cast<size_t>(k) >= grains.size())
+      refuse(file, "runs[" + std::to_string(i) + "] is of replica " + std::to_string(k) + ", which has no packing");
+    for (const studies::SnapshotResult& s : result.runs[i].snapshots) checkCsv(dir / s.particlesFile, grains[k]);
   }
 }
 

@@ -24,6 +24,7 @@
 
 #include "silodem/studies/checkpoint.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/results/study_result.h"
 
 extern char** environ;
 
@@ -66,15 +67,31 @@ std::string checkpointBytes(const json& config) {
 const char* kCsvHeader = "id,x,y,z,radius,immobile,z_initial\n";
 const char* kCsvRows = "0,0.1,0.2,0.5,0.5,1,0.5\n1,0.3,-0.2,2.1,0.5,0,2.4\n2,-1,1,3.2,0.5,0,3.3\n";
 
-// A finished upward-sweep folder as render reads it: result.json (3 grains) and its snapshot.
+// A finished upward-sweep folder as render reads it: result.json (3 grains) and its snapshot,
+// written through the results' own writer.
 json renderResult() {
-  return {{"schema_version", 1},
-          {"study", "upward-sweep"},
-          {"preset", "tiny"},
-          {"config", configOf("upward-sweep")},
-          {"complete", true},
-          {"packing", {{"n_mobile", 2}, {"n_base", 1}, {"snapshot", {{"particles_file", "snapshots/packing.csv"}}}}},
-          {"runs", json::array({{{"label", "v_s=+0.1"}, {"snapshots", json::array({{{"particles_file", "snapshots/run0_stop.csv"}}})}}})}};
+  StudyResult r;
+  r.study = "upward-sweep";
+  r.preset = "tiny";
+  r.config = configOf("upward-sweep");
+  r.complete = true;
+  PackingResult p;
+  p.nMobile = 2;
+  p.nBase = 1;
+  p.snapshot.label = "packing";
+  p.snapshot.particlesFile = "snapshots/packing.csv";
+  r.packings = {p};
+  WallRunResult run;
+  run.label = "v_s=+0.1";
+  SnapshotResult stop;
+  stop.label = "stop";
+  stop.particlesFile = "snapshots/run0_stop.csv";
+  run.snapshots = {stop};
+  r.runs = {run};
+  r.runReplica = {0};
+  r.summaries = {runSummary(run)};
+  summarize(r);
+  return toJson(r);
 }
 
 std::function<void(const fs::path&)> renderFolder(const std::string& resultText, const std::string& csv,

@@ -159,8 +159,10 @@ json comparable(const fs::path& dir) {
   const json prov = r["provenance"];
   r.erase("provenance");
   r["provenance"] = {{"particle_steps", prov["particle_steps"]}, {"threads", prov["threads"]}};
-  r["packing"].erase("file");
-  r["packing"]["pour"].erase("wall_seconds");
+  for (json& p : r["packings"]) {
+    p.erase("file");
+    p["pour"].erase("wall_seconds");
+  }
   r["config"].erase("checkpoint_interval");
   return r;
 }

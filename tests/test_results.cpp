@@ -74,7 +74,10 @@ TEST(Results, StudyResultRoundTripsThroughItsJson) {
   r.preset = "quick";
   r.config = {{"packing", {{"radius", 5}}}};
   r.provenance = {"0.1.0", "abc", "Release", "2026-01-01T00:00:00Z", 2, "2026-01-01T00:01:00Z", 60, 2e6, 120000000, 1};
-  r.packing = PackingResult{"/tmp/p.state", 3000, 200, PourInfo{200, 9000000, 62, 30, 1e-8, 12}, snapshot("packing", 14)};
+  r.replicas = 2;
+  r.packings = {PackingResult{0, 1, "/tmp/p.state", 3000, 200, PourInfo{200, 9000000, 62, 30, 1e-8, 12},
+                              snapshot("packing", 14)},
+                PackingResult{1, 2, "/tmp/q.state", 3000, 201, std::nullopt, snapshot("packing", 15)}};
   WallRunResult run;
   run.label = "v_s=+0.1";
   run.tag = "run0";
@@ -97,15 +100,26 @@ TEST(Results, StudyResultRoundTripsThroughItsJson) {
   d.meanDz = {{0.1}, {NAN}};
   d.mapCounts = {{3}, {0}};
   run.displacements = {d, d};
-  r.runs = {run};
-  r.summaries = {runSummary(run)};
+  r.runs = {run, run};
+  r.runs[1].snapshots.back().saturationStress = 13;
+  r.runReplica = {0, 1};
+  r.summaries = {runSummary(r.runs[0]), runSummary(r.runs[1])};
+  summarize(r);
+  ASSERT_EQ(r.speeds.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.speeds[0][&RunSummary::finalSaturationStress].mean, 12.5);
+  EXPECT_DOUBLE_EQ(r.initial.saturationStress.mean, 14.5);
+  EXPECT_EQ(r.initial.bestFit.size(), 2u);
+  ASSERT_EQ(r.bands.size(), 1u);
+  EXPECT_EQ(r.bands[0].wallDistance.size(), 2u);  // the two movement samples
   const nlohmann::json j = toJson(r);
   EXPECT_EQ(j["schema_version"], kResultSchemaVersion);
   const StudyResult back = studyResultFromJson(j);
-  EXPECT_EQ(toJson(back).dump(), j.dump());  // as files: NaN is null in both
+  EXPECT_EQ(toJson(back), j);
   EXPECT_TRUE(std::isnan(back.runs[0].series.apparentMass[2]));
   EXPECT_TRUE(std::isnan(back.runs[0].displacements[0].meanDz[1][0]));
-  EXPECT_EQ(back.packing->pour->particleSteps, 9000000);
+  EXPECT_EQ(back.packings[0].pour->particleSteps, 9000000);
+  EXPECT_FALSE(back.packings[1].pour);
+  EXPECT_EQ(back.runReplica, r.runReplica);
 }
 
 TEST(Results, RunSummaryTakesTheMovingMinimumAndTheRelaxedFit) {
@@ -169,7 +183,7 @@ TEST(Results, SpeedSummaryAndSeriesBandOverReplicas) {
   EXPECT_EQ(s.replicas, 2);
   EXPECT_DOUBLE_EQ(s[&RunSummary::finalKappa].mean, 0.42);
   EXPECT_NEAR(s[&RunSummary::finalKappa].sem, 0.02, 1e-15);  // |a - b| / 2 for two values
-  EXPECT_EQ(toJson(speedSummaryFromJson(toJson(s))).dump(), toJson(s).dump());
+  EXPECT_EQ(toJson(speedSummaryFromJson(toJson(s))), toJson(s));
 
   SeriesResult x{{0, 1, 2, 3}, {0, 0.1, 0.2, 0.2}, {0.5, 0.4, 0.3, 0.3}, {10, 9, 8, 8}, {}, {}, {"move", "move", "move", "relax"}};
   SeriesResult y = x;

@@ -12,6 +12,7 @@
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/measurements.h"
+#include "silodem/studies/results/study_result.h"
 #include "silodem/studies/scenes.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/study.h"
@@ -149,4 +150,38 @@ TEST_F(TinySweeps, DownwardWallRaisesTheApparentMass) {
   const double start = snapValue(run0, "start", "apparent_mass");
   const double stop = snapValue(run0, "stop", "apparent_mass");
   EXPECT_GT(stop, start + 0.05) << "start " << start << " stop " << stop;
+}
+
+// K replicas: K pours seeded seed .. seed + K - 1, every wall program on each; replica 0 is the
+// single-replica study exactly, and the summary is the statistics of the per-replica values.
+TEST_F(TinySweeps, ReplicasArePoursOfTheNextSeedsAndTheSummaryTheirStatistics) {
+  const nlohmann::json one = run("upward-sweep");
+  ResolvedConfig rc = resolveConfig("upward-sweep", "tiny", "", {});
+  rc.config.packing.replicas = 2;
+  StudyOptions o;
+  o.outDir = (cache_ / "replicas").string();
+  o.packingCache = cache_.string();
+  o.provenance = {"test", "test", "test"};
+  const StudyResult r = studyResultFromJson(runStudy(rc.config, o));
+  ASSERT_EQ(r.replicas, 2);
+  ASSERT_EQ(r.packings.size(), 2u);
+  EXPECT_EQ(r.packings[0].seed, rc.config.packing.seed);
+  EXPECT_EQ(r.packings[1].seed, rc.config.packing.seed + 1);
+  EXPECT_NE(r.packings[0].file, r.packings[1].file);
+  const size_t speeds = rc.config.sweep.speeds.size();
+  ASSERT_EQ(r.runs.size(), 2 * speeds);
+  EXPECT_EQ(r.runReplica, (std::vector<int>{0, 1}));
+  // Replica 0 is the one-replica study's run, number for number.
+  EXPECT_EQ(toJson(r.runs[0]).dump(), toJson(wallRunFromJson(one["runs"][0])).dump());
+  // The two packings differ, and the summary is their mean and standard error.
+  const double a = r.summaries[0].finalSaturationStress, b = r.summaries[1].finalSaturationStress;
+  EXPECT_NE(a, b);
+  ASSERT_EQ(r.speeds.size(), speeds);
+  const ReplicaStat& s = r.speeds[0][&RunSummary::finalSaturationStress];
+  EXPECT_EQ(s.count, 2);
+  EXPECT_DOUBLE_EQ(s.mean, (a + b) / 2);
+  EXPECT_NEAR(s.sem, std::fabs(a - b) / 2, 1e-12 * std::fabs(a));
+  EXPECT_EQ(r.bands[0].wallDistance.size(), r.bands[0].saturationMean.size());
+  EXPECT_GT(r.bands[0].wallDistance.size(), 1u);
+  EXPECT_TRUE(fs::exists(cache_ / "replicas" / "snapshots" / "replica1-packing.csv"));
 }

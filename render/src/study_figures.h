@@ -156,13 +156,13 @@ class StudyFigures {
                            const std::string& section);
 
   void sweepFigures();
+  // Apparent mass and saturation stress against the wall distance, mean and band per speed.
+  void bandFigures();
 
   // ---- report ----
 
-  static std::vector<std::string> row(const std::string& name, double value, const char* unit);
-
-  // The headline rows of the initial packing: its stress, height, apparent mass and fits.
-  static std::vector<std::vector<std::string>> initialRows(const Snapshot& s);
+  static std::string meanText(const studies::ReplicaStat& s);
+  static std::vector<std::vector<std::string>> initialRows(const studies::InitialSummary& s);
 
   void writeTheReport();
 

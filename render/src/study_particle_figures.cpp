@@ -33,7 +33,7 @@ void StudyFigures::chooseBands() {
   bands_ = opt_.bands;
   if (bands_.empty()) {
     // One band at 10-25 % of the initial packing's mobile height, like the paper's 5..15 d.
-    const Snapshot* first = result_.packing ? &result_.packing->snapshot : nullptr;
+    const Snapshot* first = result_.packings.empty() ? nullptr : &result_.packings.front().snapshot;
     if (!first)
       for (const WallRunResult& r : result_.runs)
         if (!r.snapshots.empty()) {

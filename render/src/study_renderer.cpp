@@ -16,8 +16,10 @@ std::vector<fs::path> StudyFigures::run(const json& result) {
   chooseBands();
   findCylinderRadius();
 
-  if (result_.packing) packingFigures(result_.packing->snapshot);
-  for (std::size_t i = 0; i < result_.runs.size(); ++i) runFigures(result_.runs[i], i);
+  // Particle renders, profiles and maps are per replica: replica 0's are drawn.
+  if (!result_.packings.empty()) packingFigures(result_.packings.front().snapshot);
+  const std::vector<const WallRunResult*> first = result_.runsOf(0);
+  for (std::size_t i = 0; i < first.size(); ++i) runFigures(*first[i], i);
   sweepFigures();
   if (result_.runs.empty() && result_.study != "pour") note("the result has no runs");
   if (opt_.report) writeTheReport();

@@ -8,29 +8,32 @@
 
 #include "number_text.h"
 
+#include <tuple>
+
 namespace silodem::render::detail {
 
-std::vector<std::string> StudyFigures::row(const std::string& name, double value, const char* unit) {
-  return {name, fmt(value, 4), unit};
+// "0.412 +- 0.009" with a standard error, the mean alone without one.
+std::string StudyFigures::meanText(const studies::ReplicaStat& s) {
+  return std::isfinite(s.sem) ? fmt(s.mean, 4) + " \u00b1 " + fmt(s.sem, 2) : fmt(s.mean, 4);
 }
 
-std::vector<std::vector<std::string>> StudyFigures::initialRows(const Snapshot& s) {
-  std::vector<std::vector<std::string>> rows{row("saturation_stress", s.saturationStress, "mg/d^2"),
-                                             row("height", s.height, "d"),
-                                             row("apparent_mass", s.apparentMass, "1")};
-  for (const FitResult* f : {&s.janssen, &s.vanelClement}) {
-    const std::string p = f == &s.janssen ? "janssen." : "vanel_clement.";
-    rows.push_back({p + "ok", f->ok ? "yes" : "no", ""});
-    if (!f->ok) {
-      rows.push_back({p + "reason", f->reason, ""});
-      continue;
-    }
-    rows.push_back(row(p + "l", f->l, "d"));
-    rows.push_back(row(p + "kappa", f->kappa, "1"));
-    if (f == &s.vanelClement) rows.push_back(row(p + "a", f->a, "d"));
-    rows.push_back(row(p + "rms_residual", f->rmsResidual, "mg/d^2"));
-  }
-  rows.push_back({"best_fit", s.bestFit, ""});
+std::vector<std::vector<std::string>> StudyFigures::initialRows(const studies::InitialSummary& s) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& [name, stat, unit] :
+       std::vector<std::tuple<const char*, const studies::ReplicaStat*, const char*>>{
+           {"saturation stress", &s.saturationStress, "mg/d^2"},
+           {"height", &s.height, "d"},
+           {"apparent mass", &s.apparentMass, "1"},
+           {"packing fraction", &s.packingFraction, "1"},
+           {"Janssen kappa", &s.janssenKappa, "1"},
+           {"Janssen l", &s.janssenL, "d"},
+           {"Vanel-Clement kappa", &s.vanelClementKappa, "1"},
+           {"Vanel-Clement l", &s.vanelClementL, "d"},
+           {"Vanel-Clement a", &s.vanelClementA, "d"}})
+    rows.push_back({name, meanText(*stat), unit, std::to_string(stat->count)});
+  std::string best;
+  for (const std::string& b : s.bestFit) best += (best.empty() ? "" : ", ") + b;
+  rows.push_back({"best fit (per replica)", best, "", std::to_string(s.bestFit.size())});
   return rows;
 }
 
@@ -54,27 +57,26 @@ void StudyFigures::writeTheReport() {
     r.facts.push_back({"wall_seconds", fmt(p.wallSeconds, 4)});
     r.facts.push_back({"particle_steps_per_second", fmt(p.particleStepsPerSecond, 4)});
   }
-  if (result_.packing) {
-    r.facts.push_back({"packing n_mobile", std::to_string(result_.packing->nMobile)});
-    r.facts.push_back({"packing n_base", std::to_string(result_.packing->nBase)});
-    r.tables.push_back(ReportTable{"Headline numbers: initial packing", {"quantity", "value", "unit"},
-                                   initialRows(result_.packing->snapshot)});
+  r.facts.push_back({"replicas", std::to_string(result_.replicas) +
+                                     (result_.replicas > 1 ? " (values: mean \u00b1 one standard error over them)" : "")});
+  if (!result_.packings.empty()) {
+    r.facts.push_back({"packing n_mobile", std::to_string(result_.packings.front().nMobile)});
+    r.facts.push_back({"packing n_base", std::to_string(result_.packings.front().nBase)});
+    r.tables.push_back(ReportTable{"Headline numbers: initial packing",
+                                   {"quantity", "value", "unit", "replicas"},
+                                   initialRows(result_.initial)});
   }
-  if (!result_.summaries.empty()) {
-    ReportTable t{"Headline numbers: runs",
-                  {"run", "v_s (d/tau)", "initial saturation (mg/d^2)", "min saturation (mg/d^2)",
-                   "at wall distance (d)", "saturation at stop (mg/d^2)", "final saturation (mg/d^2)",
-                   "final apparent mass", "final kappa", "final l (d)", "height change (%)"},
-                  {}};
-    for (std::size_t i = 0; i < result_.summaries.size(); ++i) {
-      const RunSummary& s = result_.summaries[i];
-      std::string label = s.label;
-      if (label.empty()) label = i < result_.runs.size() && !result_.runs[i].label.empty() ? result_.runs[i].label
-                                                                                         : std::to_string(i + 1);
-      t.rows.push_back({label, fmt(s.wallVelocity), fmt(s.initialSaturationStress), fmt(s.minSaturationStress),
-                        fmt(s.minSaturationWallDistance), fmt(s.stopSaturationStress),
-                        fmt(s.finalSaturationStress), fmt(s.finalApparentMass), fmt(s.finalKappa), fmt(s.finalL),
-                        fmt(s.heightChangePercent)});
+  if (!result_.speeds.empty()) {
+    std::vector<std::string> header{"run", "v_s (d/tau)"};
+    for (const studies::HeadlineField& f : studies::headlineFields())
+      header.push_back(std::string(f.key) + " (" + f.unit + ")");
+    header.push_back("replicas");
+    ReportTable t{"Headline numbers: wall speeds", header, {}};
+    for (const studies::SpeedSummary& s : result_.speeds) {
+      std::vector<std::string> row{s.label, fmt(s.wallVelocity)};
+      for (const studies::ReplicaStat& h : s.headlines) row.push_back(meanText(h));
+      row.push_back(std::to_string(s.replicas));
+      t.rows.push_back(row);
     }
     r.tables.push_back(t);
   }

@@ -1,4 +1,5 @@
-// Headline numbers against the wall speed, for the sweeps.
+// Headline numbers against the wall speed, and the series against the wall distance, over the
+// replicas: means with their standard errors (error bars and bands; none with one replica).
 #include "study_figures.h"
 
 #include <algorithm>
@@ -10,13 +11,22 @@
 
 namespace silodem::render::detail {
 
+namespace {
+
+std::string replicaNote(int k) {
+  return k > 1 ? " Means over " + std::to_string(k) + " replicas (independent packings); bars: one standard error."
+               : " One replica: no uncertainty is drawn.";
+}
+
+}  // namespace
+
 void StudyFigures::sweepFigures() {
   struct Point {
     double speed;
-    const RunSummary* run;
+    const studies::SpeedSummary* at;
   };
   std::vector<Point> up, down;
-  for (const RunSummary& s : result_.summaries) {
+  for (const studies::SpeedSummary& s : result_.speeds) {
     const double v = s.wallVelocity;
     if (!std::isfinite(v) || v == 0.0) continue;
     (v > 0 ? up : down).push_back({std::abs(v), &s});
@@ -29,14 +39,17 @@ void StudyFigures::sweepFigures() {
                    LineStyle line, Marker marker) {
     Curve c{label, {}, {}, paletteColour(colour), line, marker};
     for (const Point& p : pts) {
+      const studies::ReplicaStat& s = (*p.at)[q];
       c.x.push_back(p.speed);
-      c.y.push_back(p.run->*q);
+      c.y.push_back(s.mean);
+      c.yErr.push_back(s.sem);
     }
     return c;
   };
   auto sideName = [&](bool isUp) { return both ? (isUp ? " (upward)" : " (downward)") : std::string(); };
   const std::string section = "Wall-speed sweep";
   const std::string speed = "|v_s| (d/" + kTau + ")";
+  const std::string replicas = replicaNote(result_.replicas);
 
   struct One {
     const char* file;
@@ -61,7 +74,8 @@ void StudyFigures::sweepFigures() {
     f.xLabel = speed;
     f.yLabel = one.yLabel;
     f.logX = true;
-    figure(one.file, section, one.caption, [&](const fs::path& png) { renderLinePlot(curves, f, png, &gl()); });
+    figure(one.file, section, one.caption + replicas,
+           [&](const fs::path& png) { renderLinePlot(curves, f, png, &gl()); });
   }
   std::vector<Curve> sat;
   for (const bool isUp : {true, false}) {
@@ -74,17 +88,56 @@ void StudyFigures::sweepFigures() {
   }
   if (!anyFinitePoint(sat)) {
     note("sweep-saturation.png: no values in the summary");
-    return;
+  } else {
+    PlotFrame f;
+    f.title = "Saturation stress against wall speed";
+    f.xLabel = speed;
+    f.yLabel = kSigmaZZ + " saturation (" + kStressUnit + ")";
+    f.logX = true;
+    figure("sweep-saturation.png", section,
+           "Minimum saturation stress reached during the wall movement, and the saturation stress of the relaxed "
+           "packing, against the wall speed (log axis)." + replicas,
+           [&](const fs::path& png) { renderLinePlot(sat, f, png, &gl()); });
   }
-  PlotFrame f;
-  f.title = "Saturation stress against wall speed";
-  f.xLabel = speed;
-  f.yLabel = kSigmaZZ + " saturation (" + kStressUnit + ")";
-  f.logX = true;
-  figure("sweep-saturation.png", section,
-         "Minimum saturation stress reached during the wall movement, and the saturation stress of the relaxed "
-         "packing, against the wall speed (log axis).",
-         [&](const fs::path& png) { renderLinePlot(sat, f, png, &gl()); });
+  bandFigures();
+}
+
+void StudyFigures::bandFigures() {
+  struct Series {
+    const char* file;
+    std::vector<double> studies::SeriesBand::*mean;
+    std::vector<double> studies::SeriesBand::*sem;
+    std::string title, yLabel, caption;
+  };
+  const std::string replicas = result_.replicas > 1
+                                   ? " Means over " + std::to_string(result_.replicas) +
+                                         " replicas; bands: one standard error."
+                                   : " One replica: no band is drawn.";
+  for (const Series& one :
+       {Series{"sweep-apparent-mass.png", &studies::SeriesBand::apparentMassMean, &studies::SeriesBand::apparentMassSem,
+               "Apparent mass while the wall moves", "apparent mass (1)",
+               "Apparent mass (load on the base over the weight of the mobile particles) against the wall "
+               "displacement, one curve per wall speed."},
+        Series{"sweep-saturation-series.png", &studies::SeriesBand::saturationMean,
+               &studies::SeriesBand::saturationSem, "Saturation stress while the wall moves",
+               kSigmaZZ + " saturation (" + kStressUnit + ")",
+               "Saturation stress against the wall displacement, one curve per wall speed."}}) {
+    std::vector<Curve> curves;
+    for (std::size_t k = 0; k < result_.speeds.size() && k < result_.bands.size(); ++k) {
+      const studies::SeriesBand& b = result_.bands[k];
+      Curve c{result_.speeds[k].label, b.wallDistance, b.*one.mean, orderedColour(k, result_.speeds.size())};
+      c.yErr = b.*one.sem;
+      c.errorBand = true;
+      curves.push_back(std::move(c));
+    }
+    if (!anyFinitePoint(curves)) continue;
+    PlotFrame f;
+    f.title = one.title;
+    f.xLabel = "wall displacement (d)";
+    f.yLabel = one.yLabel;
+    figure(one.file, "Wall-speed sweep", one.caption + replicas,
+           [&](const fs::path& png) { renderLinePlot(curves, f, png, &gl()); });
+  }
 }
 
 }  // namespace silodem::render::detail

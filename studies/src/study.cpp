@@ -27,9 +27,22 @@ namespace {
 
 
 // Only what shapes the packing decides whether a cached one can be reused.
+// The replica count is not among it: replica k's packing is the one a study of seed + k pours.
 nlohmann::json packingKey(const nlohmann::json& cfgJson) {
-  return {{"packing", cfgJson.at("packing")}, {"model", cfgJson.at("model")}};
+  nlohmann::json packing = cfgJson.at("packing");
+  packing.erase("replicas");
+  return {{"packing", packing}, {"model", cfgJson.at("model")}};
 }
+
+// Replica k of a study: its pour is seeded seed + k; everything else is the study's.
+StudyConfig replicaConfig(const StudyConfig& cfg, int k) {
+  StudyConfig c = cfg;
+  c.packing.seed = cfg.packing.seed + static_cast<uint64_t>(k);
+  return c;
+}
+
+// File names keep the single-replica layout for replica 0.
+std::string replicaPrefix(int k) { return k == 0 ? "" : "replica" + std::to_string(k) + "-"; }
 
 std::string hashHex(const std::string& s) {
   const uint64_t h = stateChecksum(s.data(), s.size());
@@ -123,12 +136,13 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
                        const CheckpointData* from) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::string cache = opt.packingCache.empty() ? opt.outDir : opt.packingCache;
-  const std::string packingPath = packingFile(cfgJson, cache);
+  const int replicas = cfg.packing.replicas;
   const std::string cpPath = checkpointPath(opt.outDir);
 
-  // The study's position: stage "packing" until the packing is in the result, then "runs"
-  // with the index of the next wall run.
+  // The study's position: replica by replica, stage "packing" until that replica's packing is
+  // in the result, then "runs" with the index of its next wall run.
   StudyResult result;
+  int replica = 0;
   std::string stage = "packing";
   size_t nextRun = 0;
   int64_t particleSteps = 0;
@@ -139,7 +153,10 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
   std::unique_ptr<FolderLock> lock;
   if (!from) {
     // A damaged cached packing is bad input: refuse it before anything is written.
-    checkPackingFile(packingPath, cfgJson);
+    for (int k = 0; k < replicas; ++k) {
+      const nlohmann::json kJson = toJson(replicaConfig(cfg, k));
+      checkPackingFile(packingFile(kJson, cache), kJson);
+    }
     fs::create_directories(opt.outDir + "/snapshots");
     lock = std::make_unique<FolderLock>(opt.outDir);
     result.study = cfg.study;
@@ -150,11 +167,13 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     result.provenance.buildType = opt.provenance.buildType;
     result.provenance.threads = cfg.threads;
     result.provenance.startTime = isoNow();
+    result.replicas = replicas;
   } else {
     try {
       const nlohmann::json& st = from->header.at("study");
       result = studyResultFromJson(st.at("result"));
       stage = st.at("stage").get<std::string>();
+      replica = st.at("replica").get<int>();
       nextRun = st.at("next_run").get<size_t>();
       particleSteps = st.at("particle_steps").get<int64_t>();
       wallBefore = readExactNumber(st.at("wall_seconds"));
@@ -165,8 +184,11 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     } catch (const ResultFormatError& e) {
       throw StateFileError(cpPath + ": not a valid silodem checkpoint: its result: " + e.what());
     }
-    if ((stage != "packing" && stage != "runs") || result.config != cfgJson || nextRun > cfg.sweep.speeds.size() ||
-        (stage == "runs" && (!result.packing || result.runs.size() != nextRun)))
+    const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();
+    if ((stage != "packing" && stage != "runs") || result.config != cfgJson || nextRun > speeds || replica < 0 ||
+        replica >= replicas || result.replicas != replicas ||
+        result.packings.size() != static_cast<size_t>(replica + (stage == "runs")) ||
+        result.runs.size() != replica * speeds + nextRun)
       throw StateFileError(cpPath + ": not a valid silodem checkpoint: its study progress does not match its config");
     phase = {cpPath, from->header["phase"], from->state, from->kept};
     lock = std::make_unique<FolderLock>(opt.outDir);
@@ -193,6 +215,7 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     cp->study = {{"config", cfgJson},
                  {"packing_cache", fs::absolute(cache).string()},
                  {"app", opt.appData},
+                 {"replica", replica},
                  {"stage", stage},
                  {"next_run", nextRun},
                  {"particle_steps", particleSteps},
@@ -213,46 +236,62 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     throw StateFileError(cpPath + ": not a valid silodem checkpoint: unknown phase \"" + resumeTag + "\"");
   const PhaseResume* pourResume = (from && (resumeTag == "pour" || resumeTag == "settle")) ? &phase : nullptr;
   const PhaseResume* runResume = (from && (resumeTag == "move" || resumeTag == "relax")) ? &phase : nullptr;
-  if (runResume && (stage != "runs" || !phase.phase.contains("run") || phase.phase["run"] != "run" + std::to_string(nextRun)))
+  auto runTag = [&](int k, size_t j) { return replicaPrefix(k) + "run" + std::to_string(j); };
+  if (runResume && (stage != "runs" || !phase.phase.contains("run") || phase.phase["run"] != runTag(replica, nextRun)))
     throw StateFileError(cpPath + ": not a valid silodem checkpoint: its wall run does not match its study progress");
 
   try {
-    std::optional<PourInfo> pourInfo;
-    setStudy();
-    const std::string path = ensurePacking(cfg, cfgJson, cache, opt.control, &pourInfo, cp.get(), pourResume);
-    nlohmann::json header;
-    const EngineState packing = loadStateFile(path, header);
-    if (stage == "packing") {
-      if (pourInfo) particleSteps += pourInfo->particleSteps;
-      Simulation sim(sceneFor(cfg));
-      sim.loadState(packing);
-      int64_t base = 0;
-      for (uint8_t im : packing.particles.immobile) base += im;
-      const Snapshot s = takeSnapshot(sim, "packing", 0, 0, cfg, {}, opt.outDir + "/snapshots/packing.csv",
-                                      "snapshots/packing.csv");
-      result.packing = PackingResult{fs::absolute(path).string(),
-                                     static_cast<int64_t>(packing.particles.size()) - base, base, pourInfo,
-                                     s.measured};
-      stage = "runs";
-      nextRun = 0;
-      write();
+    const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();
+    for (int k = replica; k < replicas; ++k) {
+      const StudyConfig kCfg = replicaConfig(cfg, k);
+      const nlohmann::json kJson = toJson(kCfg);
+      const bool resumedHere = k == replica;  // the replica a pour/move/relax checkpoint belongs to
+      std::optional<PourInfo> pourInfo;
       setStudy();
-      if (cp) cp->write({{"tag", "between"}});
-    }
-    const size_t resumedRun = nextRun;  // the run a move/relax checkpoint belongs to
-    for (size_t k = nextRun; k < cfg.sweep.speeds.size() && cfg.study != "pour"; ++k) {
-      const std::string tag = "run" + std::to_string(k);
-      setStudy();
-      WallRunOutcome r = runWall(cfg, packing, cfg.sweep.speeds[k], opt.outDir, tag, opt.control, cp.get(),
-                                k == resumedRun ? runResume : nullptr);
-      particleSteps += r.particleSteps;
-      result.runs.push_back(std::move(r.run));
-      result.summaries.push_back(r.summary);
-      nextRun = k + 1;
-      finishProvenance();
-      write();
-      setStudy();
-      if (cp) cp->write({{"tag", "between"}});
+      const std::string path =
+          ensurePacking(kCfg, kJson, cache, opt.control, &pourInfo, cp.get(), resumedHere ? pourResume : nullptr);
+      nlohmann::json header;
+      const EngineState packing = loadStateFile(path, header);
+      if (stage == "packing") {
+        if (pourInfo) particleSteps += pourInfo->particleSteps;
+        Simulation sim(sceneFor(kCfg));
+        sim.loadState(packing);
+        int64_t base = 0;
+        for (uint8_t im : packing.particles.immobile) base += im;
+        const std::string csv = "snapshots/" + replicaPrefix(k) + "packing.csv";
+        const Snapshot s = takeSnapshot(sim, "packing", 0, 0, kCfg, {}, opt.outDir + "/" + csv, csv);
+        result.packings.push_back(PackingResult{k, kCfg.packing.seed, fs::absolute(path).string(),
+                                                static_cast<int64_t>(packing.particles.size()) - base, base, pourInfo,
+                                                s.measured});
+        stage = "runs";
+        nextRun = 0;
+        if (speeds == 0) finishProvenance();
+        summarize(result);
+        write();
+        setStudy();
+        if (cp) cp->write({{"tag", "between"}});
+      }
+      const size_t resumedRun = nextRun;
+      for (size_t j = nextRun; j < speeds; ++j) {
+        setStudy();
+        WallRunOutcome r = runWall(kCfg, packing, cfg.sweep.speeds[j], opt.outDir, runTag(k, j), opt.control, cp.get(),
+                                   resumedHere && j == resumedRun ? runResume : nullptr);
+        particleSteps += r.particleSteps;
+        result.runs.push_back(std::move(r.run));
+        result.runReplica.push_back(k);
+        result.summaries.push_back(r.summary);
+        nextRun = j + 1;
+        finishProvenance();
+        summarize(result);
+        write();
+        setStudy();
+        if (cp) cp->write({{"tag", "between"}});
+      }
+      if (k + 1 < replicas) {
+        replica = k + 1;
+        stage = "packing";
+        nextRun = 0;
+      }
     }
   } catch (const NumericalFailure& e) {
     std::string kept = "the checkpoint this session resumed from";

@@ -173,8 +173,8 @@ inline StudyResult study(const std::filesystem::path& dir, bool pour = false) {
   result.complete = true;
   result.provenance = {"0.1.0", "abc1234", "Release", "2024-01-01T00:00:00Z", 2, "2024-01-01T00:01:00Z", 60.0, 1.5e6,
                        90000000, 0};
-  result.packing = PackingResult{"snapshots/packing.state", static_cast<int64_t>(p.size()), 100, std::nullopt,
-                                 snapshot("packing", 0, 0, "snapshots/packing.csv", 20.0, 12, 4, true, 0.85)};
+  result.packings = {PackingResult{0, 1, "snapshots/packing.state", static_cast<int64_t>(p.size()), 100, std::nullopt,
+                                   snapshot("packing", 0, 0, "snapshots/packing.csv", 20.0, 12, 4, true, 0.85)}};
   if (!pour) {
     const double speeds[2] = {1e-2, 1e-3};
     for (int k = 0; k < 2; ++k) {
@@ -183,9 +183,11 @@ inline StudyResult study(const std::filesystem::path& dir, bool pour = false) {
       writeCsv(dir / ("snapshots/" + tag + "-stop.csv"), p, 100 * speeds[k], cylinder);
       writeCsv(dir / ("snapshots/" + tag + "-relaxed.csv"), p, 100 * speeds[k] - 0.1, cylinder);
       result.runs.push_back(run(k == 0 ? "v_s=+1e-2" : "v_s=+1e-3", speeds[k], tag, k == 1));
+      result.runReplica.push_back(0);
       result.summaries.push_back(runSummary(result.runs.back()));
     }
   }
+  summarize(result);
   return result;
 }
 

@@ -132,8 +132,9 @@ TEST(Study, OddResultRendersWhatItCanAndLogs) {
   TempDir dir("odd");
   silodem::studies::StudyResult r = fixture::study(dir.path());
   r.study = "downward-sweep";
-  r.packing.reset();
+  r.packings.clear();
   r.runs.resize(1);
+  r.runReplica.resize(1);
   r.summaries.resize(1);
   silodem::studies::WallRunResult& run = r.runs[0];
   run.snapshots[0].particlesFile = "snapshots/missing.csv";
@@ -144,6 +145,7 @@ TEST(Study, OddResultRendersWhatItCanAndLogs) {
   run.displacements[0].histogramCounts.assign(run.displacements[0].histogramCounts.size(), 0);
   for (auto& row : run.displacements[0].meanDz) row.assign(row.size(), NAN);
   r.summaries[0].finalL = NAN;
+  summarize(r);
   fixture::write(dir.path(), r);
   std::vector<std::string> log;
   RenderStudyOptions opt;

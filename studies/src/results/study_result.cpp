@@ -60,6 +60,117 @@ PourInfo pourInfoFromJson(const json& j) {
   return p;
 }
 
+namespace {
+
+json toJson(const PackingResult& p) {
+  return {{"replica", p.replica},
+          {"seed", p.seed},
+          {"file", p.file},
+          {"n_mobile", p.nMobile},
+          {"n_base", p.nBase},
+          {"pour", p.pour ? toJson(*p.pour) : json::object()},
+          {"snapshot", toJson(p.snapshot)}};
+}
+
+PackingResult packingFromJson(const json& p) {
+  PackingResult out;
+  out.replica = readMember<int>(p, "replica");
+  out.seed = readMember<uint64_t>(p, "seed");
+  out.file = readMember<std::string>(p, "file");
+  out.nMobile = readMember<int64_t>(p, "n_mobile");
+  out.nBase = readMember<int64_t>(p, "n_base");
+  const json& pour = p.at("pour");
+  if (!pour.empty()) out.pour = readingPart("pour", [&] { return pourInfoFromJson(pour); });
+  out.snapshot = readingPart("snapshot", [&] { return snapshotFromJson(p.at("snapshot")); });
+  return out;
+}
+
+// The initial summary's numbers: key, unit and where they are kept.
+struct InitialField {
+  const char* key;
+  const char* unit;
+  ReplicaStat InitialSummary::*member;
+};
+const InitialField kInitialFields[] = {
+    {"saturation_stress", "mg/d^2", &InitialSummary::saturationStress},
+    {"height", "d", &InitialSummary::height},
+    {"apparent_mass", "1", &InitialSummary::apparentMass},
+    {"packing_fraction", "1", &InitialSummary::packingFraction},
+    {"janssen_kappa", "1", &InitialSummary::janssenKappa},
+    {"janssen_l", "d", &InitialSummary::janssenL},
+    {"vanel_clement_kappa", "1", &InitialSummary::vanelClementKappa},
+    {"vanel_clement_l", "d", &InitialSummary::vanelClementL},
+    {"vanel_clement_a", "d", &InitialSummary::vanelClementA}};
+
+json toJson(const InitialSummary& s) {
+  json j = {{"best_fit", s.bestFit}};
+  for (const InitialField& f : kInitialFields) j[f.key] = toJson(s.*f.member, f.unit);
+  return j;
+}
+
+InitialSummary initialFromJson(const json& j) {
+  InitialSummary s;
+  s.bestFit = readMember<std::vector<std::string>>(j, "best_fit");
+  for (const InitialField& f : kInitialFields)
+    s.*f.member = readingPart(f.key, [&] { return replicaStatFromJson(j.at(f.key)); });
+  return s;
+}
+
+double fitValue(const FitResult& f, double FitResult::*member) { return f.ok ? f.*member : kNoValue; }
+
+}  // namespace
+
+InitialSummary summarizeInitial(const std::vector<PackingResult>& packings) {
+  InitialSummary s;
+  std::vector<double> v[9];
+  for (const PackingResult& p : packings) {
+    const SnapshotResult& n = p.snapshot;
+    const double values[9] = {n.saturationStress,
+                              n.height,
+                              n.apparentMass,
+                              n.packingFraction,
+                              fitValue(n.janssen, &FitResult::kappa),
+                              fitValue(n.janssen, &FitResult::l),
+                              fitValue(n.vanelClement, &FitResult::kappa),
+                              fitValue(n.vanelClement, &FitResult::l),
+                              fitValue(n.vanelClement, &FitResult::a)};
+    for (int k = 0; k < 9; ++k) v[k].push_back(values[k]);
+    s.bestFit.push_back(n.bestFit);
+  }
+  for (int k = 0; k < 9; ++k) s.*kInitialFields[k].member = replicaStat(v[k]);
+  return s;
+}
+
+std::vector<const WallRunResult*> StudyResult::runsOf(int replica) const {
+  std::vector<const WallRunResult*> out;
+  for (size_t i = 0; i < runs.size() && i < runReplica.size(); ++i)
+    if (runReplica[i] == replica) out.push_back(&runs[i]);
+  return out;
+}
+
+void summarize(StudyResult& r) {
+  r.initial = summarizeInitial(r.packings);
+  r.speeds.clear();
+  r.bands.clear();
+  // The replicas with every speed done; the speeds are those of replica 0.
+  const size_t speeds = r.runsOf(0).size();
+  std::vector<int> done;
+  for (int k = 0; k < r.replicas; ++k)
+    if (!r.runsOf(k).empty() && r.runsOf(k).size() == speeds) done.push_back(k);
+  for (size_t j = 0; j < speeds; ++j) {
+    std::vector<RunSummary> perReplica;
+    std::vector<const SeriesResult*> series;
+    for (int k : done) {
+      const WallRunResult* run = r.runsOf(k)[j];
+      for (size_t i = 0; i < r.runs.size(); ++i)
+        if (&r.runs[i] == run) perReplica.push_back(r.summaries[i]);
+      series.push_back(&run->series);
+    }
+    r.speeds.push_back(summarizeSpeed(perReplica));
+    r.bands.push_back(seriesBand(series));
+  }
+}
+
 json toJson(const StudyResult& r) {
   json j;
   j["schema_version"] = r.schemaVersion;
@@ -68,29 +179,55 @@ json toJson(const StudyResult& r) {
   j["config"] = r.config;
   j["complete"] = r.complete;
   j["provenance"] = toJson(r.provenance);
-  if (!r.packing) return j;
-  const PackingResult& p = *r.packing;
-  j["packing"] = {{"file", p.file},
-                  {"n_mobile", p.nMobile},
-                  {"n_base", p.nBase},
-                  {"pour", p.pour ? toJson(*p.pour) : json::object()},
-                  {"snapshot", toJson(p.snapshot)}};
-  const SnapshotResult& s = p.snapshot;
-  json& sum = j["summary"];
-  sum["initial"] = {{"saturation_stress", quantity(s.saturationStress, "mg/d^2")},
-                    {"height", quantity(s.height, "d")},
-                    {"apparent_mass", quantity(s.apparentMass, "1")},
-                    {"janssen", toJson(s.janssen)},
-                    {"vanel_clement", toJson(s.vanelClement)},
-                    {"best_fit", s.bestFit}};
-  sum["runs"] = json::array();
-  for (const RunSummary& s : r.summaries) sum["runs"].push_back(toJson(s));
+  j["replicas"] = r.replicas;
+  j["packings"] = json::array();
+  for (const PackingResult& p : r.packings) j["packings"].push_back(toJson(p));
   j["runs"] = json::array();
-  for (const WallRunResult& run : r.runs) j["runs"].push_back(toJson(run));
+  for (size_t i = 0; i < r.runs.size(); ++i) {
+    json run = toJson(r.runs[i]);
+    run["replica"] = r.runReplica.at(i);
+    j["runs"].push_back(std::move(run));
+  }
+  json& sum = j["summary"];
+  sum["replicas"] = r.replicas;
+  sum["initial"] = toJson(r.initial);
+  sum["runs"] = json::array();
+  for (size_t i = 0; i < r.summaries.size(); ++i) {
+    json s = toJson(r.summaries[i]);
+    s["replica"] = r.runReplica.at(i);
+    sum["runs"].push_back(std::move(s));
+  }
+  sum["speeds"] = json::array();
+  for (const SpeedSummary& s : r.speeds) sum["speeds"].push_back(toJson(s));
+  sum["series"] = json::array();
+  for (const SeriesBand& b : r.bands) sum["series"].push_back(toJson(b));
   return j;
 }
 
+namespace {
+
+// An array member, or ResultFormatError naming it.
+const json& arrayMember(const json& j, const char* key) {
+  const json& a = j.at(key);
+  if (!a.is_array()) throw ResultFormatError(std::string("\"") + key + "\" is not an array");
+  return a;
+}
+
+StudyResult readStudyResult(const json& j);
+
+}  // namespace
+
 StudyResult studyResultFromJson(const json& j) {
+  try {
+    return readStudyResult(j);
+  } catch (const json::exception& e) {
+    throw ResultFormatError(e.what());
+  }
+}
+
+namespace {
+
+StudyResult readStudyResult(const json& j) {
   if (!j.is_object()) throw ResultFormatError("the result is not a JSON object");
   StudyResult r;
   if (!j.contains("schema_version") || !j["schema_version"].is_number_integer())
@@ -105,27 +242,36 @@ StudyResult studyResultFromJson(const json& j) {
   r.config = j.at("config");
   r.complete = readMember<bool>(j, "complete");
   r.provenance = readingPart("provenance", [&] { return provenanceFromJson(j.at("provenance")); });
-  if (!j.contains("packing")) return r;
-  r.packing = readingPart("packing", [&] {
-    const json& p = j.at("packing");
-    PackingResult out;
-    out.file = readMember<std::string>(p, "file");
-    out.nMobile = readMember<int64_t>(p, "n_mobile");
-    out.nBase = readMember<int64_t>(p, "n_base");
-    const json& pour = p.at("pour");
-    if (!pour.empty()) out.pour = readingPart("pour", [&] { return pourInfoFromJson(pour); });
-    out.snapshot = readingPart("snapshot", [&] { return snapshotFromJson(p.at("snapshot")); });
-    return out;
+  r.replicas = readMember<int>(j, "replicas");
+  const json& packings = arrayMember(j, "packings");
+  for (size_t k = 0; k < packings.size(); ++k)
+    r.packings.push_back(readingPart("packings[" + std::to_string(k) + "]", [&] { return packingFromJson(packings[k]); }));
+  const json& runs = arrayMember(j, "runs");
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const std::string where = "runs[" + std::to_string(k) + "]";
+    r.runs.push_back(readingPart(where, [&] { return wallRunFromJson(runs[k]); }));
+    r.runReplica.push_back(readingPart(where, [&] { return readMember<int>(runs[k], "replica"); }));
+  }
+  const json& sum = j.at("summary");
+  readingPart("summary", [&] {
+    r.initial = readingPart("initial", [&] { return initialFromJson(sum.at("initial")); });
+    const json& sums = arrayMember(sum, "runs");
+    for (size_t k = 0; k < sums.size(); ++k)
+      r.summaries.push_back(readingPart("runs[" + std::to_string(k) + "]", [&] { return runSummaryFromJson(sums[k]); }));
+    const json& speeds = arrayMember(sum, "speeds");
+    for (size_t k = 0; k < speeds.size(); ++k)
+      r.speeds.push_back(readingPart("speeds[" + std::to_string(k) + "]", [&] { return speedSummaryFromJson(speeds[k]); }));
+    const json& bands = arrayMember(sum, "series");
+    for (size_t k = 0; k < bands.size(); ++k)
+      r.bands.push_back(readingPart("series[" + std::to_string(k) + "]", [&] { return seriesBandFromJson(bands[k]); }));
+    return 0;
   });
-  const json& runs = j.at("runs");
-  for (size_t k = 0; k < runs.size(); ++k)
-    r.runs.push_back(readingPart("runs[" + std::to_string(k) + "]", [&] { return wallRunFromJson(runs[k]); }));
-  const json& sums = j.at("summary").at("runs");
-  for (size_t k = 0; k < sums.size(); ++k)
-    r.summaries.push_back(
-        readingPart("summary.runs[" + std::to_string(k) + "]", [&] { return runSummaryFromJson(sums[k]); }));
   if (r.summaries.size() != r.runs.size()) throw ResultFormatError("summary.runs and runs differ in length");
+  if (r.bands.size() != r.speeds.size()) throw ResultFormatError("summary.series and summary.speeds differ in length");
+  if (r.runReplica.size() != r.runs.size()) throw ResultFormatError("a run has no replica");
   return r;
 }
+
+}  // namespace
 
 }  // namespace silodem::studies

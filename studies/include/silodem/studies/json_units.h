@@ -2,7 +2,9 @@
 // Every number in the results carries its unit (SCHEMA.md): scalars as {value, unit}, arrays
 // as {values, unit}. NaN and infinities become null, which JSON can hold; reading gives null
 // back as NaN. This is the one place where results turn into JSON and back.
+#include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,7 +22,14 @@ class ResultFormatError : public std::runtime_error {
 nlohmann::json quantity(double value, const std::string& unit);
 template <class T>
 nlohmann::json quantities(const std::vector<T>& values, const std::string& unit) {
-  return {{"values", values}, {"unit", unit}};
+  nlohmann::json a = nlohmann::json::array();
+  for (const T& v : values) {
+    if constexpr (std::is_floating_point_v<T>)
+      a.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+    else
+      a.push_back(v);
+  }
+  return {{"values", std::move(a)}, {"unit", unit}};
 }
 
 // j[key] as {"value": x | null} (or a bare number): x, or NaN for null. Throws

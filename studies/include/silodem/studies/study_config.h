@@ -23,6 +23,9 @@ struct PackingConfig {
   double radius = 5;             // cylinder radius R, d
   double base_height = 2;        // rough base thickness, d
   uint64_t seed = 1;
+  // Independent packings (seeds seed .. seed + replicas - 1), each run through every wall
+  // program of the study; headline numbers are their mean and standard error.
+  int replicas = 1;
   double pour_rate = 40;         // grains per tau at R = 5 d; scaled with the cross-section
   double insert_gap = 2;         // d between the estimated free surface and the insertion region
   double insert_height = 4;      // d, height of the insertion region

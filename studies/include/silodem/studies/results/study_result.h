@@ -10,13 +10,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "silodem/studies/results/replica_stats.h"
 #include "silodem/studies/results/snapshot_result.h"
 #include "silodem/studies/results/wall_run_result.h"
 
 namespace silodem::studies {
 
 // The version of result.json this build writes and reads. 2: typed results, "best_fit" in
-// every snapshot, "summary.initial.best_fit".
+// every snapshot, replicas ("packings", "replica" in every run, statistics in "summary").
 inline constexpr int kResultSchemaVersion = 2;
 
 struct ProvenanceResult {
@@ -36,11 +37,21 @@ struct PourInfo {
 };
 
 struct PackingResult {
+  int replica = 0;
+  uint64_t seed = 0;
   std::string file;  // the packing state file, absolute
   int64_t nMobile = 0, nBase = 0;
   std::optional<PourInfo> pour;  // absent for a packing file made without this record
   SnapshotResult snapshot;
 };
+
+// The initial packings' headline numbers over the replicas.
+struct InitialSummary {
+  ReplicaStat saturationStress, height, apparentMass, packingFraction;
+  ReplicaStat janssenKappa, janssenL, vanelClementKappa, vanelClementL, vanelClementA;
+  std::vector<std::string> bestFit;  // per replica
+};
+InitialSummary summarizeInitial(const std::vector<PackingResult>& packings);
 
 struct StudyResult {
   int schemaVersion = kResultSchemaVersion;
@@ -48,10 +59,22 @@ struct StudyResult {
   nlohmann::json config = nlohmann::json::object();
   bool complete = false;
   ProvenanceResult provenance;
-  std::optional<PackingResult> packing;  // once poured
-  std::vector<WallRunResult> runs;
+  int replicas = 1;                      // K, as configured
+  std::vector<PackingResult> packings;   // one per replica poured so far, in replica order
+  std::vector<WallRunResult> runs;       // replica by replica, each over every wall speed
+  std::vector<int> runReplica;           // the replica of each run
   std::vector<RunSummary> summaries;     // one per run, in the same order
+  // Derived from the runs of finished replicas (summarize()), written for readers.
+  InitialSummary initial;
+  std::vector<SpeedSummary> speeds;      // one per wall speed
+  std::vector<SeriesBand> bands;         // one per wall speed
+  // The runs of `replica` (pointers into runs), in speed order.
+  std::vector<const WallRunResult*> runsOf(int replica) const;
 };
+
+// Fills initial, speeds and bands from the packings and runs. Speeds are matched by their
+// position within each replica; a replica whose runs are not all done is left out.
+void summarize(StudyResult& r);
 
 nlohmann::json toJson(const PourInfo& p);
 PourInfo pourInfoFromJson(const nlohmann::json& j);
