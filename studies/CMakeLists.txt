@@ -31,6 +31,7 @@ add_library(silodem_studies
   src/config_bounds.cpp
   src/config_io.cpp
   src/presets.cpp
+  src/config_fields.cpp
 )
 target_include_directories(silodem_studies PUBLIC include PRIVATE src)
 target_link_libraries(silodem_studies PUBLIC silodem_results silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)

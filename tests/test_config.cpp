@@ -1,6 +1,7 @@
 // Study configuration: JSON round trips for every preset, strict parsing, range checks
-// (including the time-step limits of the contact model), presets, and the
-// preset -> file -> --set layering. Every bad input must name its field and its value.
+// (including the time-step limits of the contact model), presets, the
+// preset -> file -> --set layering, and the table of fields they all walk. Every bad input must
+// name its field and its value.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,8 +9,10 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "silodem/studies/config_fields.h"
 #include "silodem/studies/config_io.h"
 
 using namespace silodem;
@@ -555,4 +558,103 @@ TEST(ConfigMerge, MergeFileLeavesBaseAlone) {
   EXPECT_EQ(merged["threads"], 5);
   EXPECT_EQ(base["threads"], 2);
   std::remove(path.c_str());
+}
+
+// ---- The table of fields ------------------------------------------------------------------------
+
+TEST(ConfigTable, ItsKeysAreExactlyTheLeavesOfTheJson) {
+  // The tradeoff's JSON is the only one that holds every section.
+  std::vector<std::pair<std::string, json>> all;
+  leaves(toJson(presetConfig("tradeoff", "quick")), "", all);
+  std::vector<std::string> fromJsonKeys, fromTable;
+  for (const auto& [key, value] : all) fromJsonKeys.push_back(key);
+  for (const ConfigField& f : configFields()) fromTable.push_back(f.key);
+  std::sort(fromJsonKeys.begin(), fromJsonKeys.end());
+  std::sort(fromTable.begin(), fromTable.end());
+  EXPECT_EQ(fromJsonKeys, fromTable);
+}
+
+TEST(ConfigTable, SectionsAreContiguousAfterTheTopLevel) {
+  // The reader refuses a section's unknown keys when the next section begins (config_io.cpp).
+  std::vector<std::string> seen;
+  for (const ConfigField& f : configFields()) {
+    if (!seen.empty() && seen.back() == sectionOf(f)) continue;
+    EXPECT_EQ(std::find(seen.begin(), seen.end(), sectionOf(f)), seen.end()) << f.key << " after another section";
+    seen.push_back(sectionOf(f));
+  }
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front(), "");
+}
+
+TEST(ConfigTable, EveryRowIsComplete) {
+  for (const StudyInfo& s : listStudies()) EXPECT_NE(studyBit(s.name), 0u) << s.name;
+  unsigned named = 0;
+  for (const StudyInfo& s : listStudies()) named |= studyBit(s.name);
+  EXPECT_EQ(named, static_cast<unsigned>(kStudyAll));
+  for (const ConfigField& f : configFields()) {
+    SCOPED_TRACE(f.key);
+    EXPECT_EQ(findField(f.key), &f);
+    EXPECT_FALSE(std::string(f.help).empty());
+    EXPECT_NE(f.studies, 0u);
+    EXPECT_FALSE(typeText(f).empty());
+    // A replaced field is one the replacing study does not read, and what it uses instead is a
+    // field of the table that it does read.
+    EXPECT_EQ(f.replacedIn != 0, f.replacedBy != nullptr);
+    if (!f.replacedIn) continue;
+    EXPECT_EQ(f.studies & f.replacedIn, 0u);
+    bool namesAField = false;
+    for (const ConfigField& g : configFields())
+      namesAField = namesAField || (std::string(f.replacedBy).find(g.key) != std::string::npos && (g.studies & f.replacedIn));
+    EXPECT_TRUE(namesAField) << f.replacedBy;
+  }
+}
+
+TEST(ConfigTable, EachFieldIsReadIntoTheMemberItIsWrittenFrom) {
+  const StudyConfig base = presetConfig("tradeoff", "quick");
+  for (const ConfigField& f : configFields()) {
+    if (std::string(f.key) == "study") continue;  // another study has another JSON
+    SCOPED_TRACE(f.key);
+    StudyConfig changed = base;
+    std::visit(
+        [](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, NormalLaw>) *p = *p == NormalLaw::Hooke ? NormalLaw::Hertz : NormalLaw::Hooke;
+          else if constexpr (std::is_same_v<T, bool>) *p = !*p;
+          else if constexpr (std::is_same_v<T, std::string>) *p += "x";
+          else if constexpr (std::is_same_v<T, std::vector<double>>) p->push_back(0.125);
+          else if constexpr (std::is_same_v<T, std::vector<int>>) p->push_back(9);
+          else *p += 3;
+        },
+        f.ref(changed));
+    // Exactly this key changes in the JSON, and reads back to the same config.
+    const json patch = json::diff(toJson(base), toJson(changed));
+    ASSERT_EQ(patch.size(), 1u) << patch;
+    const std::string path = std::string("/") + f.key;
+    EXPECT_EQ(patch[0]["path"].get<std::string>().substr(0, path.size()), [&] {
+      std::string p = path;
+      std::replace(p.begin(), p.end(), '.', '/');
+      return p;
+    }());
+    EXPECT_EQ(toJson(fromJson(toJson(changed))), toJson(changed));
+  }
+}
+
+TEST(ConfigTable, RefusalsStateTheRangeOfTheTable) {
+  StudyConfig c = presetConfig("upward-sweep", "quick");
+  c.packing.n = 0;
+  try {
+    validate(c);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.allowed, "an integer " + rangeText(*findField("packing.n")));
+  }
+  c = presetConfig("upward-sweep", "quick");
+  c.model.skin = 3;
+  try {
+    validate(c);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.allowed, rangeText(*findField("model.skin")));
+    EXPECT_EQ(e.allowed, "> 0 and <= 2");
+  }
 }

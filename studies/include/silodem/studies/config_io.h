@@ -27,11 +27,11 @@ struct ConfigError : std::runtime_error {
 
 // ---- JSON <-> StudyConfig ------------------------------------------------------------------
 
-// Every field, one nested object per sub-struct, keys named as the struct members:
-// {"study", "preset", "threads", "checkpoint_interval", "progress_interval",
-//  "model": {"law": "hooke"|"hertz", "kn", "kt", "gamma_n", "gamma_t", "mu", "mu_wall", "d_ref",
-//            "dt", "skin", "max_overlap"},
-//  "packing": {...}, "measure": {...}, "sweep": {...}}.
+// Every field of the table (config_fields.h) that the study's JSON holds, one nested object
+// per section, keys named as the struct members: {"study", "preset", "threads", ...,
+// "model": {"law": "hooke"|"hertz", "kn", ...}, "packing": {...}, "measure": {...},
+// "sweep": {...}}, and "tradeoff": {...} for study "tradeoff" only. Its text names cached
+// packings (study.h), so it must not change for an unchanged config.
 nlohmann::json toJson(const StudyConfig& config);
 
 // Strict: an unknown key anywhere, or a value of the wrong JSON type, throws ConfigError.
@@ -39,8 +39,9 @@ nlohmann::json toJson(const StudyConfig& config);
 // (5e4 is fine, 2.5 is not). Ranges are not checked here: see validate().
 StudyConfig fromJson(const nlohmann::json& j);
 
-// Range and consistency checks (including the time-step limits of the contact model);
-// throws ConfigError for the first violation found.
+// The range of every field in the study's JSON (the table's), then the checks across fields
+// (the time-step limits of the contact model, ...), then the resource bounds
+// (config_bounds.h); throws ConfigError for the first violation found.
 void validate(const StudyConfig& config);
 
 // ---- Studies and presets -------------------------------------------------------------------

@@ -1,6 +1,8 @@
 #pragma once
 // Typed configuration of every study. Filled from a preset, then a JSON file, then --set
-// overrides (config_io.h); the engine only ever sees the SceneConfig built from it.
+// overrides (config_io.h); the engine only ever sees the SceneConfig built from it. Each member
+// has its row in the table of config_fields.h (key, unit, range, help): a member added here
+// is read, checked, written and documented once it has one.
 #include <cstdint>
 #include <string>
 #include <vector>
