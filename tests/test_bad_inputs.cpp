@@ -234,6 +234,13 @@ std::vector<Case> cases() {
       set("tradeoff_size_small", "tradeoff.sizes=[1]", "tradeoff.sizes[0]", "tradeoff"),
       set("tradeoff_move_huge", "tradeoff.move_distance=1e15", "tradeoff.move_distance", "tradeoff"),
       set("tradeoff_tolerance_huge", "tradeoff.tolerances=[2]", "tradeoff.tolerances[0]", "tradeoff"),
+      // fields the tradeoff replaces by its own: refused, naming the one to set instead
+      set("tradeoff_packing_n", "packing.n=5000", "its scene size is tradeoff.n", "tradeoff"),
+      set("tradeoff_sweep_speeds", "sweep.speeds=[0.2]", "tradeoff.wall_speed", "tradeoff"),
+      {"tradeoff_file_packing_radius",
+       {"run", "tradeoff", "--preset", "tiny", "--quiet", "--config", "{dir}/cfg.json", "--out", "out"}, 2,
+       "packing.radius = 6: not used by study tradeoff",
+       [](const fs::path& d) { put(d / "cfg.json", "{\"packing\": {\"radius\": 6}}"); }},
       // --config files
       file("config_not_json", "{\"packing\": ", "--config"),
       file("config_array", "[1, 2]", "array"),

@@ -1,7 +1,7 @@
 // Study configuration: JSON round trips for every preset, strict parsing, range checks
 // (including the time-step limits of the contact model), presets, the
-// preset -> file -> --set layering, and the table of fields they all walk. Every bad input must
-// name its field and its value.
+// preset -> file -> --set layering, the table of fields they all walk, and the fields a study
+// replaces. Every bad input must name its field and its value.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -657,4 +657,78 @@ TEST(ConfigTable, RefusalsStateTheRangeOfTheTable) {
     EXPECT_EQ(e.allowed, rangeText(*findField("model.skin")));
     EXPECT_EQ(e.allowed, "> 0 and <= 2");
   }
+}
+
+// ---- Fields a study replaces --------------------------------------------------------------------
+
+TEST(ConfigReplaced, EverySetOfAFieldTheTradeoffReplacesIsRefused) {
+  // Even at the preset's value: the tradeoff would run at tradeoff.n whatever packing.n says.
+  const json preset = toJson(presetConfig("tradeoff", "tiny"));
+  int refused = 0;
+  for (const ConfigField& f : configFields()) {
+    if (!(f.replacedIn & kStudyTradeoff)) continue;
+    SCOPED_TRACE(f.key);
+    const std::string value = preset[sectionOf(f)][nameOf(f)].dump();
+    try {
+      resolveConfig("tradeoff", "tiny", "", {std::string(f.key) + "=" + value});
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field, f.key);
+      EXPECT_EQ(e.problem, "not used by study tradeoff: " + std::string(f.replacedBy));
+      ++refused;
+    }
+    // The sweeps read it.
+    const std::string upward = toJson(presetConfig("upward-sweep", "tiny"))[sectionOf(f)][nameOf(f)].dump();
+    EXPECT_NO_THROW(resolveConfig("upward-sweep", "tiny", "", {std::string(f.key) + "=" + upward}));
+  }
+  // Runner::baseConfig (tradeoff.cpp) overrides these nine.
+  EXPECT_EQ(refused, 9);
+}
+
+TEST(ConfigReplaced, TheMessageNamesTheFieldToSetInstead) {
+  try {
+    resolveConfig("tradeoff", "quick", "", {"packing.n=5000"});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "packing.n");
+    EXPECT_EQ(e.value, "5000");
+    EXPECT_NE(std::string(e.what()).find("packing.n = 5000: not used by study tradeoff: its scene size is tradeoff.n"),
+              std::string::npos)
+        << e.what();
+  }
+  // A whole section set at once is looked into.
+  try {
+    resolveConfig("tradeoff", "quick", "", {R"(sweep={"speeds": [0.2]})"});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "sweep.speeds");
+    EXPECT_NE(std::string(e.what()).find("tradeoff.wall_speed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigReplaced, AFileMayRepeatThePresetsValueButNotChangeIt) {
+  // A saved tradeoff result's config holds every field, the replaced ones at the preset's values.
+  const ResolvedConfig r = resolveConfig("tradeoff", "tiny", "", {"tradeoff.move_distance=0.3", "model.gamma_n=30"});
+  const std::string saved = writeTemp("tradeoff_feedback.json", r.json.dump(2));
+  const ResolvedConfig again = resolveConfig("tradeoff", "tiny", saved, {});
+  EXPECT_EQ(again.json, r.json);
+  std::remove(saved.c_str());
+
+  const std::string changed = writeTemp("tradeoff_packing.json", R"({"packing": {"settle_threshold": 1e-9}})");
+  try {
+    resolveConfig("tradeoff", "tiny", changed, {});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "packing.settle_threshold");
+    EXPECT_NE(std::string(e.what()).find("tradeoff.settle_threshold"), std::string::npos) << e.what();
+    EXPECT_NE(e.allowed.find("the preset's 1e-06"), std::string::npos) << e.what();
+  }
+  std::remove(changed.c_str());
+}
+
+TEST(ConfigReplaced, PresetsAndTheTradeoffsOwnFieldsStillLoad) {
+  for (const char* preset : {"quick", "paper", "tiny"}) EXPECT_NO_THROW(resolveConfig("tradeoff", preset, "", {})) << preset;
+  const ResolvedConfig r = resolveConfig("tradeoff", "tiny", "", {"tradeoff.n=350", "tradeoff.radius=3.5"});
+  EXPECT_EQ(r.config.tradeoff.n, 350);
+  EXPECT_EQ(r.config.tradeoff.radius, 3.5);
 }

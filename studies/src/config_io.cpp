@@ -56,6 +56,20 @@ std::string keysOf(const json& object) {
   return "one of " + join(names);
 }
 
+// The value at a dotted key of the table, or nullptr where the key or its section is absent
+// (or the section is not an object: the reader refuses that).
+const json* lookup(const json& j, const ConfigField& f) {
+  const std::string section = sectionOf(f);
+  const json* level = &j;
+  if (!section.empty()) {
+    const auto s = j.find(section);
+    if (s == j.end() || !s->is_object()) return nullptr;
+    level = &*s;
+  }
+  const auto v = level->find(nameOf(f));
+  return v == level->end() ? nullptr : &*v;
+}
+
 // ---- Strict reading of one field ---------------------------------------------------------------
 
 [[noreturn]] void refuse(const std::string& field, const json& v, const std::string& allowed) {
@@ -332,6 +346,28 @@ void validateTradeoffRules(const TradeoffConfig& t, const ModelConfig& m) {
   }
 }
 
+// ---- Fields a study replaces ------------------------------------------------------------------
+
+// A layer (a --config file or one --set) may not give a value to a field the study takes from
+// a field of its own instead (the tradeoff's packing.n is tradeoff.n): it would be checked and
+// then ignored. A --set names the field on purpose and is refused whatever its value; a file
+// may repeat the preset's value, since a saved result's config holds every field and must
+// load again, but not change it.
+void refuseReplaced(const std::string& study, const json& layer, const json* preset) {
+  const unsigned bit = studyBit(study);
+  for (const ConfigField& f : configFields()) {
+    if (!(f.replacedIn & bit)) continue;
+    const json* v = lookup(layer, f);
+    if (!v) continue;
+    const json* kept = preset ? lookup(*preset, f) : nullptr;
+    if (kept && *v == *kept) continue;
+    throw ConfigError(f.key, valueText(*v),
+                      kept ? "absent or the preset's " + valueText(*kept) + " for study " + study
+                           : "left unset for study " + study,
+                      "not used by study " + study + ": " + f.replacedBy);
+  }
+}
+
 std::string trim(const std::string& s) {
   const char* ws = " \t\r\n";
   const size_t b = s.find_first_not_of(ws);
@@ -539,12 +575,21 @@ ResolvedConfig resolveConfig(const std::string& study, const std::string& preset
                         std::string(where) + " names another preset than the command line");
     }
   };
+  const json presetJson = j;
   if (!configFile.empty()) {
-    j = mergeFile(j, configFile);
+    const json file = loadConfigFile(configFile);
+    mergeInto(j, file);
     requireSame("the config file");
+    refuseReplaced(study, file, &presetJson);
   }
-  for (const std::string& s : sets) applySet(j, s);
+  std::vector<json> overlays;
+  for (const std::string& s : sets) {
+    overlays.push_back(json::object());
+    applySet(overlays.back(), s);
+    mergeInto(j, overlays.back());
+  }
   requireSame("--set");
+  for (const json& overlay : overlays) refuseReplaced(study, overlay, nullptr);
 
   ResolvedConfig out;
   out.config = fromJson(j);

@@ -53,7 +53,7 @@ struct ConfigField {
   const char* help;                // one line
   const char* rule = nullptr;      // what config_io.cpp checks against other fields, in words
   // A study that takes this field's value from a field of its own instead (bits), and which:
-  // "its scene size is tradeoff.n".
+  // "its scene size is tradeoff.n". Giving the field a value there is refused, naming it.
   unsigned replacedIn = 0;
   const char* replacedBy = nullptr;
 };

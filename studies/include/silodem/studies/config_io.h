@@ -93,7 +93,10 @@ struct ResolvedConfig {
 
 // presetConfig(study, preset) -> toJson -> merge configFile (skipped when empty) -> apply sets
 // in order -> fromJson -> validate. The file and the sets may name "study"/"preset" only with
-// the same values as the arguments.
+// the same values as the arguments. Nor may they give a value to a field the study replaces by
+// one of its own (ConfigField::replacedBy: the tradeoff's packing.n is tradeoff.n), which
+// would be checked and then ignored: a --set of one is refused, and so is a file that changes
+// one from the preset's value (a saved result's config repeats it, and loads).
 ResolvedConfig resolveConfig(const std::string& study, const std::string& preset,
                              const std::string& configFile,
                              const std::vector<std::string>& sets);
