@@ -19,6 +19,7 @@
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/checkpoint.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/config_reference.h"
 #include "silodem/studies/folder_lock.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/strict_json.h"
@@ -327,10 +328,11 @@ int listCommand() {
   return kExitOk;
 }
 
-int showCommand(const std::string& study, const std::string& preset) {
+int showCommand(const std::string& study, const std::string& preset, bool fields) {
   try {
     const studies::ResolvedConfig rc = studies::resolveConfig(study, preset, "", {});
-    std::cout << rc.json.dump(2) << "\n";
+    if (fields) std::cout << studies::annotatedConfig(rc.config);
+    else std::cout << rc.json.dump(2) << "\n";
     return kExitOk;
   } catch (const studies::ConfigError& e) {
     std::fprintf(stderr, "silodem: %s\n", e.what());
@@ -339,6 +341,11 @@ int showCommand(const std::string& study, const std::string& preset) {
     std::fprintf(stderr, "silodem: config error: the study or preset name is not UTF-8 text: %s\n", e.what());
     return kExitBadInput;
   }
+}
+
+int configReferenceCommand() {
+  std::cout << studies::configReferenceMarkdown();
+  return kExitOk;
 }
 
 }  // namespace silodem::app

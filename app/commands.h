@@ -31,7 +31,9 @@ int runCommand(const RunOptions& options);
 int resumeCommand(const ResumeOptions& options);
 int defaultCommand(bool quiet);  // the quick upward and downward sweeps
 int listCommand();
-int showCommand(const std::string& study, const std::string& preset);
+// The preset's config as JSON, or with `fields` one line per field (value, unit, help).
+int showCommand(const std::string& study, const std::string& preset, bool fields);
+int configReferenceCommand();  // docs/config.md, generated from the table of config fields
 // 0 done, 1 nothing (or not everything) could be written, 2 a damaged or missing input (the
 // file named) or a folder another process is running in.
 int renderCommand(const std::string& dir, bool quiet);

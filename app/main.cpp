@@ -59,9 +59,14 @@ int dispatch(int argc, char** argv) {
   resumeCmd->add_flag("--quiet,-q", resume.quiet, "no progress output");
 
   std::string showStudy, showPreset = "quick";
+  bool showFields = false;
   CLI::App* showCmd = app.add_subcommand("show", "print a study's resolved config as JSON");
   showCmd->add_option("study", showStudy)->required();
   showCmd->add_option("--preset,-p", showPreset);
+  showCmd->add_flag("--fields", showFields, "one line per field instead: its value, unit and help");
+
+  CLI::App* referenceCmd =
+      app.add_subcommand("config-reference", "print the reference of every config field (docs/config.md) as Markdown");
 
   CLI::App* listCmd = app.add_subcommand("list", "list studies and presets");
 
@@ -105,7 +110,8 @@ int dispatch(int argc, char** argv) {
     installStopHandlers();
     return resumeCommand(resume);
   }
-  if (*showCmd) return showCommand(showStudy, showPreset);
+  if (*showCmd) return showCommand(showStudy, showPreset, showFields);
+  if (*referenceCmd) return configReferenceCommand();
   if (*listCmd) return listCommand();
   if (*renderCmd) return renderCommand(renderDir, quiet);
   if (*b) {

@@ -16,6 +16,7 @@ silodem_test(test_fits test_fits.cpp)
 silodem_test(test_results test_results.cpp)
 silodem_test(test_measurements test_measurements.cpp)
 silodem_test(test_config test_config.cpp test_strict_json.cpp test_config_bounds.cpp)
+target_compile_definitions(test_config PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # docs/config.md
 silodem_test(test_stability test_stability.cpp)
 silodem_test(test_study test_study.cpp)
 silodem_test(test_tradeoff test_tradeoff.cpp)

@@ -1,12 +1,13 @@
 // Study configuration: JSON round trips for every preset, strict parsing, range checks
 // (including the time-step limits of the contact model), presets, the
-// preset -> file -> --set layering, the table of fields they all walk, and the fields a study
-// replaces. Every bad input must name its field and its value.
+// preset -> file -> --set layering, the table of fields and the text generated from it, and the
+// fields a study replaces. Every bad input must name its field and its value.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -14,6 +15,7 @@
 
 #include "silodem/studies/config_fields.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/config_reference.h"
 
 using namespace silodem;
 using namespace silodem::studies;
@@ -657,6 +659,43 @@ TEST(ConfigTable, RefusalsStateTheRangeOfTheTable) {
     EXPECT_EQ(e.allowed, rangeText(*findField("model.skin")));
     EXPECT_EQ(e.allowed, "> 0 and <= 2");
   }
+}
+
+// ---- Generated text -----------------------------------------------------------------------------
+
+TEST(ConfigReference, TheCommittedDocsAreTheGeneratedText) {
+  const std::string path = std::string(SILODEM_SOURCE_DIR) + "/docs/config.md";
+  std::ifstream in(path, std::ios::binary);
+  ASSERT_TRUE(in) << path << " is missing: write it with `silodem config-reference > docs/config.md`";
+  const std::string committed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(committed, configReferenceMarkdown())
+      << path << " is stale: regenerate it with `silodem config-reference > docs/config.md`";
+}
+
+TEST(ConfigReference, NamesEveryFieldOnceWithItsRange) {
+  const std::string md = configReferenceMarkdown();
+  for (const ConfigField& f : configFields()) {
+    const std::string row = "| `" + std::string(f.key) + "` |";
+    const size_t at = md.find(row);
+    ASSERT_NE(at, std::string::npos) << f.key;
+    EXPECT_EQ(md.find(row, at + 1), std::string::npos) << f.key << " twice";
+    const std::string line = md.substr(at, md.find('\n', at) - at);
+    std::string help;  // as a table cell holds it
+    for (const char ch : std::string(f.help)) help += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    EXPECT_NE(line.find(help), std::string::npos) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), '|') - std::count(line.begin(), line.end(), '\\'), 7) << line;
+  }
+}
+
+TEST(ConfigReference, AnnotatedConfigHasALineAFieldOfTheStudy) {
+  const std::string upward = annotatedConfig(presetConfig("upward-sweep", "quick"));
+  EXPECT_NE(upward.find("packing.n = 3000  "), std::string::npos) << upward;
+  EXPECT_NE(upward.find("model.dt = 0.0001 tau"), std::string::npos) << upward;
+  EXPECT_EQ(upward.find("tradeoff."), std::string::npos) << upward;
+  const std::string tradeoff = annotatedConfig(presetConfig("tradeoff", "quick"));
+  EXPECT_NE(tradeoff.find("[not used by tradeoff: its scene size is tradeoff.n]"), std::string::npos) << tradeoff;
+  EXPECT_NE(tradeoff.find("tradeoff.n = 800"), std::string::npos) << tradeoff;
+  EXPECT_EQ(std::count(tradeoff.begin(), tradeoff.end(), '\n'), static_cast<long>(configFields().size()));
 }
 
 // ---- Fields a study replaces --------------------------------------------------------------------

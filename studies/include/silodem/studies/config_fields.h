@@ -1,8 +1,9 @@
 #pragma once
 // Every config field described once: its dotted key, where it lives in StudyConfig, its unit,
 // its range, the studies that read it and one line of help. The reader, the range checks and
-// the writer (config_io.cpp) all walk this one table, so a field cannot be read under one name
-// and written under another, or checked against a range it does not state.
+// the writer (config_io.cpp), `silodem show --fields` and the reference docs/config.md
+// (config_reference.h) all walk this one table, so a field cannot be read under one name and
+// written under another, or documented with a range the checks do not apply.
 //
 // Checks that relate a field to others (dt against the stability of the contact model, the
 // tradeoff's sizes against its radius, ...) stay as code in config_io.cpp; a field's `rule`
