@@ -1,16 +1,21 @@
 // Study configuration: JSON round trips for every preset, strict parsing, range checks
-// (including the time-step limits of the contact model), presets, and the
-// preset -> file -> --set layering. Every bad input must name its field and its value.
+// (including the time-step limits of the contact model), presets, the
+// preset -> file -> --set layering, the table of fields and the text generated from it, and the
+// fields a study replaces. Every bad input must name its field and its value.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "silodem/studies/config_fields.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/config_reference.h"
 
 using namespace silodem;
 using namespace silodem::studies;
@@ -555,4 +560,214 @@ TEST(ConfigMerge, MergeFileLeavesBaseAlone) {
   EXPECT_EQ(merged["threads"], 5);
   EXPECT_EQ(base["threads"], 2);
   std::remove(path.c_str());
+}
+
+// ---- The table of fields ------------------------------------------------------------------------
+
+TEST(ConfigTable, ItsKeysAreExactlyTheLeavesOfTheJson) {
+  // The tradeoff's JSON is the only one that holds every section.
+  std::vector<std::pair<std::string, json>> all;
+  leaves(toJson(presetConfig("tradeoff", "quick")), "", all);
+  std::vector<std::string> fromJsonKeys, fromTable;
+  for (const auto& [key, value] : all) fromJsonKeys.push_back(key);
+  for (const ConfigField& f : configFields()) fromTable.push_back(f.key);
+  std::sort(fromJsonKeys.begin(), fromJsonKeys.end());
+  std::sort(fromTable.begin(), fromTable.end());
+  EXPECT_EQ(fromJsonKeys, fromTable);
+}
+
+TEST(ConfigTable, SectionsAreContiguousAfterTheTopLevel) {
+  // The reader refuses a section's unknown keys when the next section begins (config_io.cpp).
+  std::vector<std::string> seen;
+  for (const ConfigField& f : configFields()) {
+    if (!seen.empty() && seen.back() == sectionOf(f)) continue;
+    EXPECT_EQ(std::find(seen.begin(), seen.end(), sectionOf(f)), seen.end()) << f.key << " after another section";
+    seen.push_back(sectionOf(f));
+  }
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front(), "");
+}
+
+TEST(ConfigTable, EveryRowIsComplete) {
+  for (const StudyInfo& s : listStudies()) EXPECT_NE(studyBit(s.name), 0u) << s.name;
+  unsigned named = 0;
+  for (const StudyInfo& s : listStudies()) named |= studyBit(s.name);
+  EXPECT_EQ(named, static_cast<unsigned>(kStudyAll));
+  for (const ConfigField& f : configFields()) {
+    SCOPED_TRACE(f.key);
+    EXPECT_EQ(findField(f.key), &f);
+    EXPECT_FALSE(std::string(f.help).empty());
+    EXPECT_NE(f.studies, 0u);
+    EXPECT_FALSE(typeText(f).empty());
+    // A replaced field is one the replacing study does not read, and what it uses instead is a
+    // field of the table that it does read.
+    EXPECT_EQ(f.replacedIn != 0, f.replacedBy != nullptr);
+    if (!f.replacedIn) continue;
+    EXPECT_EQ(f.studies & f.replacedIn, 0u);
+    bool namesAField = false;
+    for (const ConfigField& g : configFields())
+      namesAField = namesAField || (std::string(f.replacedBy).find(g.key) != std::string::npos && (g.studies & f.replacedIn));
+    EXPECT_TRUE(namesAField) << f.replacedBy;
+  }
+}
+
+TEST(ConfigTable, EachFieldIsReadIntoTheMemberItIsWrittenFrom) {
+  const StudyConfig base = presetConfig("tradeoff", "quick");
+  for (const ConfigField& f : configFields()) {
+    if (std::string(f.key) == "study") continue;  // another study has another JSON
+    SCOPED_TRACE(f.key);
+    StudyConfig changed = base;
+    std::visit(
+        [](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, NormalLaw>) *p = *p == NormalLaw::Hooke ? NormalLaw::Hertz : NormalLaw::Hooke;
+          else if constexpr (std::is_same_v<T, bool>) *p = !*p;
+          else if constexpr (std::is_same_v<T, std::string>) *p += "x";
+          else if constexpr (std::is_same_v<T, std::vector<double>>) p->push_back(0.125);
+          else if constexpr (std::is_same_v<T, std::vector<int>>) p->push_back(9);
+          else *p += 3;
+        },
+        f.ref(changed));
+    // Exactly this key changes in the JSON, and reads back to the same config.
+    const json patch = json::diff(toJson(base), toJson(changed));
+    ASSERT_EQ(patch.size(), 1u) << patch;
+    const std::string path = std::string("/") + f.key;
+    EXPECT_EQ(patch[0]["path"].get<std::string>().substr(0, path.size()), [&] {
+      std::string p = path;
+      std::replace(p.begin(), p.end(), '.', '/');
+      return p;
+    }());
+    EXPECT_EQ(toJson(fromJson(toJson(changed))), toJson(changed));
+  }
+}
+
+TEST(ConfigTable, RefusalsStateTheRangeOfTheTable) {
+  StudyConfig c = presetConfig("upward-sweep", "quick");
+  c.packing.n = 0;
+  try {
+    validate(c);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.allowed, "an integer " + rangeText(*findField("packing.n")));
+  }
+  c = presetConfig("upward-sweep", "quick");
+  c.model.skin = 3;
+  try {
+    validate(c);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.allowed, rangeText(*findField("model.skin")));
+    EXPECT_EQ(e.allowed, "> 0 and <= 2");
+  }
+}
+
+// ---- Generated text -----------------------------------------------------------------------------
+
+TEST(ConfigReference, TheCommittedDocsAreTheGeneratedText) {
+  const std::string path = std::string(SILODEM_SOURCE_DIR) + "/docs/config.md";
+  std::ifstream in(path, std::ios::binary);
+  ASSERT_TRUE(in) << path << " is missing: write it with `silodem config-reference > docs/config.md`";
+  const std::string committed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(committed, configReferenceMarkdown())
+      << path << " is stale: regenerate it with `silodem config-reference > docs/config.md`";
+}
+
+TEST(ConfigReference, NamesEveryFieldOnceWithItsRange) {
+  const std::string md = configReferenceMarkdown();
+  for (const ConfigField& f : configFields()) {
+    const std::string row = "| `" + std::string(f.key) + "` |";
+    const size_t at = md.find(row);
+    ASSERT_NE(at, std::string::npos) << f.key;
+    EXPECT_EQ(md.find(row, at + 1), std::string::npos) << f.key << " twice";
+    const std::string line = md.substr(at, md.find('\n', at) - at);
+    std::string help;  // as a table cell holds it
+    for (const char ch : std::string(f.help)) help += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    EXPECT_NE(line.find(help), std::string::npos) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), '|') - std::count(line.begin(), line.end(), '\\'), 7) << line;
+  }
+}
+
+TEST(ConfigReference, AnnotatedConfigHasALineAFieldOfTheStudy) {
+  const std::string upward = annotatedConfig(presetConfig("upward-sweep", "quick"));
+  EXPECT_NE(upward.find("packing.n = 3000  "), std::string::npos) << upward;
+  EXPECT_NE(upward.find("model.dt = 0.0001 tau"), std::string::npos) << upward;
+  EXPECT_EQ(upward.find("tradeoff."), std::string::npos) << upward;
+  const std::string tradeoff = annotatedConfig(presetConfig("tradeoff", "quick"));
+  EXPECT_NE(tradeoff.find("[not used by tradeoff: its scene size is tradeoff.n]"), std::string::npos) << tradeoff;
+  EXPECT_NE(tradeoff.find("tradeoff.n = 800"), std::string::npos) << tradeoff;
+  EXPECT_EQ(std::count(tradeoff.begin(), tradeoff.end(), '\n'), static_cast<long>(configFields().size()));
+}
+
+// ---- Fields a study replaces --------------------------------------------------------------------
+
+TEST(ConfigReplaced, EverySetOfAFieldTheTradeoffReplacesIsRefused) {
+  // Even at the preset's value: the tradeoff would run at tradeoff.n whatever packing.n says.
+  const json preset = toJson(presetConfig("tradeoff", "tiny"));
+  int refused = 0;
+  for (const ConfigField& f : configFields()) {
+    if (!(f.replacedIn & kStudyTradeoff)) continue;
+    SCOPED_TRACE(f.key);
+    const std::string value = preset[sectionOf(f)][nameOf(f)].dump();
+    try {
+      resolveConfig("tradeoff", "tiny", "", {std::string(f.key) + "=" + value});
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field, f.key);
+      EXPECT_EQ(e.problem, "not used by study tradeoff: " + std::string(f.replacedBy));
+      ++refused;
+    }
+    // The sweeps read it.
+    const std::string upward = toJson(presetConfig("upward-sweep", "tiny"))[sectionOf(f)][nameOf(f)].dump();
+    EXPECT_NO_THROW(resolveConfig("upward-sweep", "tiny", "", {std::string(f.key) + "=" + upward}));
+  }
+  // Runner::baseConfig (tradeoff.cpp) overrides these nine.
+  EXPECT_EQ(refused, 9);
+}
+
+TEST(ConfigReplaced, TheMessageNamesTheFieldToSetInstead) {
+  try {
+    resolveConfig("tradeoff", "quick", "", {"packing.n=5000"});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "packing.n");
+    EXPECT_EQ(e.value, "5000");
+    EXPECT_NE(std::string(e.what()).find("packing.n = 5000: not used by study tradeoff: its scene size is tradeoff.n"),
+              std::string::npos)
+        << e.what();
+  }
+  // A whole section set at once is looked into.
+  try {
+    resolveConfig("tradeoff", "quick", "", {R"(sweep={"speeds": [0.2]})"});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "sweep.speeds");
+    EXPECT_NE(std::string(e.what()).find("tradeoff.wall_speed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigReplaced, AFileMayRepeatThePresetsValueButNotChangeIt) {
+  // A saved tradeoff result's config holds every field, the replaced ones at the preset's values.
+  const ResolvedConfig r = resolveConfig("tradeoff", "tiny", "", {"tradeoff.move_distance=0.3", "model.gamma_n=30"});
+  const std::string saved = writeTemp("tradeoff_feedback.json", r.json.dump(2));
+  const ResolvedConfig again = resolveConfig("tradeoff", "tiny", saved, {});
+  EXPECT_EQ(again.json, r.json);
+  std::remove(saved.c_str());
+
+  const std::string changed = writeTemp("tradeoff_packing.json", R"({"packing": {"settle_threshold": 1e-9}})");
+  try {
+    resolveConfig("tradeoff", "tiny", changed, {});
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field, "packing.settle_threshold");
+    EXPECT_NE(std::string(e.what()).find("tradeoff.settle_threshold"), std::string::npos) << e.what();
+    EXPECT_NE(e.allowed.find("the preset's 1e-06"), std::string::npos) << e.what();
+  }
+  std::remove(changed.c_str());
+}
+
+TEST(ConfigReplaced, PresetsAndTheTradeoffsOwnFieldsStillLoad) {
+  for (const char* preset : {"quick", "paper", "tiny"}) EXPECT_NO_THROW(resolveConfig("tradeoff", preset, "", {})) << preset;
+  const ResolvedConfig r = resolveConfig("tradeoff", "tiny", "", {"tradeoff.n=350", "tradeoff.radius=3.5"});
+  EXPECT_EQ(r.config.tradeoff.n, 350);
+  EXPECT_EQ(r.config.tradeoff.radius, 3.5);
 }
