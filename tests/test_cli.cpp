@@ -485,6 +485,38 @@ TEST(CliResume, InterruptedRunsEndExactlyAsTheUninterruptedOne) {
   if (!HasFailure()) fs::remove_all(root);
 }
 
+// Replicas resume like one packing: crashes after replica 0 is done, in replica 1's pour and
+// between its wall runs, each resumed to the same result as the run never stopped.
+TEST(CliResume, ReplicasResumeToTheSameResult) {
+  const fs::path root = tempDir("resume-replicas");
+  const std::vector<std::string> two{"packing.replicas=2"};
+  const fs::path ref = root / "ref" / "out";
+  fs::create_directories(ref.parent_path());
+  Outcome o = cli(runArgs(ref, 1000, true, two), root / "ref" / "log");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const json r = json::parse(readFile((ref / "result.json").string()));
+  ASSERT_EQ(r["packings"].size(), 2u);
+  ASSERT_EQ(r["summary"]["speeds"][0]["final_kappa"]["count"], 2);
+  // Checkpoints "between" phases: 1 after replica 0's packing, 2 and 3 after its two wall runs,
+  // 4 after replica 1's packing, 5 after its first wall run.
+  for (const char* at : {"between:3", "between:4", "between:5"}) {
+    SCOPED_TRACE(at);
+    std::string name = at;
+    name[name.find(':')] = '-';
+    const fs::path out = root / name / "out";
+    fs::create_directories(out.parent_path());
+    o = cli(runArgs(out, 1e-6, true, two), out.parent_path() / "log",
+            {std::string("SILODEM_TEST_CRASH_AFTER_CHECKPOINT=") + at});
+    ASSERT_EQ(o.code, 137) << "the crash point was not reached: " << o.err;
+    // And once more inside the next phase of the resumed session.
+    o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=settle:1"});
+    if (o.code == 137) o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
+    EXPECT_EQ(o.code, 0) << o.err;
+    expectSameResult(ref, out);
+  }
+  if (!HasFailure()) fs::remove_all(root);
+}
+
 // ---- Numerical failure -----------------------------------------------------------------------
 
 TEST(CliNumerical, OverlapStopsWithExit3AndKeepsTheLastGoodCheckpoint) {

@@ -98,6 +98,7 @@ StudyConfig allChanged() {
   p.radius = 6.5;
   p.base_height = 2.5;
   p.seed = 18446744073709551557ull;  // above 2^63: the unsigned path must hold
+  p.replicas = 3;
   p.pour_rate = 33;
   p.insert_gap = 1.5;
   p.insert_height = 5;
@@ -206,7 +207,7 @@ TEST(ConfigJson, SchemaHasTheStructFieldNames) {
                                  "max_overlap", "mu", "mu_wall", "skin"}));
   EXPECT_EQ(keys(j["packing"]),
             (V{"base_height", "insert_gap", "insert_height", "n", "pour_rate", "radius",
-               "release_speed", "seed", "settle_max_time", "settle_threshold"}));
+               "release_speed", "replicas", "seed", "settle_max_time", "settle_threshold"}));
   EXPECT_EQ(keys(j["measure"]),
             (V{"dz_bin", "dz_min_z", "dz_top_exclude", "fit_base_exclude", "fit_top_exclude",
                "map_dr", "map_dz", "series_interval", "slab_thickness", "zeta_bins"}));
@@ -720,8 +721,9 @@ TEST(ConfigReplaced, EverySetOfAFieldTheTradeoffReplacesIsRefused) {
     const std::string upward = toJson(presetConfig("upward-sweep", "tiny"))[sectionOf(f)][nameOf(f)].dump();
     EXPECT_NO_THROW(resolveConfig("upward-sweep", "tiny", "", {std::string(f.key) + "=" + upward}));
   }
-  // Runner::baseConfig (tradeoff.cpp) overrides these nine.
-  EXPECT_EQ(refused, 9);
+  // Runner::baseConfig (tradeoff.cpp) overrides these nine, and the tradeoff has replicas of
+  // its own (tradeoff.replicas) in place of packing.replicas.
+  EXPECT_EQ(refused, 10);
 }
 
 TEST(ConfigReplaced, TheMessageNamesTheFieldToSetInstead) {

@@ -87,6 +87,11 @@ const std::vector<ConfigField> kFields = {
      kStudyAll, "thickness of the rough immobile base"},
     {"packing.seed", [](StudyConfig& c) -> FieldRef { return &c.packing.seed; }, "", {}, kStudyAll,
      "random seed of the pour"},
+    {"packing.replicas", [](StudyConfig& c) -> FieldRef { return &c.packing.replicas; }, "",
+     geLe(1, kMaxReplicas), kStudyPour | kSweeps,
+     "independent packings (seeds seed .. seed + replicas - 1), each through every wall program; the summary "
+     "gives means and standard errors over them",
+     nullptr, kStudyTradeoff, "its replicas are tradeoff.replicas"},
     {"packing.pour_rate", [](StudyConfig& c) -> FieldRef { return &c.packing.pour_rate; }, "1/tau", gt(0),
      kStudyAll, "grains inserted per tau at R = 5 d, scaled with the cross-section"},
     {"packing.insert_gap", [](StudyConfig& c) -> FieldRef { return &c.packing.insert_gap; }, "d", ge(0),
