@@ -496,7 +496,7 @@ TEST(CliResume, ReplicasResumeToTheSameResult) {
   ASSERT_EQ(o.code, 0) << o.err;
   const json r = json::parse(readFile((ref / "result.json").string()));
   ASSERT_EQ(r["packings"].size(), 2u);
-  ASSERT_EQ(r["summary"]["speeds"][0]["final_kappa"]["count"], 2);
+  ASSERT_EQ(r["summary"]["speeds"][0]["final_saturation_stress"]["count"], 2);
   // Checkpoints "between" phases: 1 after replica 0's packing, 2 and 3 after its two wall runs,
   // 4 after replica 1's packing, 5 after its first wall run.
   for (const char* at : {"between:3", "between:4", "between:5"}) {
