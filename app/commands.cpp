@@ -37,21 +37,6 @@ namespace {
 
 volatile std::sig_atomic_t gStopSignal = 0;
 
-std::string timestamp() {
-  const std::time_t t = std::time(nullptr);
-  char b[32];
-  std::strftime(b, sizeof b, "%Y%m%d-%H%M%S", std::localtime(&t));
-  return b;
-}
-
-// A fresh folder for a run, never one that holds an earlier result.
-std::string freshOutDir(const std::string& study) {
-  const std::string base = "silodem-out/" + study + "-" + timestamp();
-  std::string dir = base;
-  for (int k = 2; fs::exists(dir); ++k) dir = base + "-" + std::to_string(k);
-  return dir;
-}
-
 studies::Provenance provenance() {
   return {SILODEM_VERSION, SILODEM_GIT, SILODEM_BUILD_TYPE};
 }

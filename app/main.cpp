@@ -9,6 +9,7 @@
 #include "bench.h"
 #include "bench_savings.h"
 #include "commands.h"
+#include "compare_command.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/state_file.h"
 
@@ -70,6 +71,13 @@ int dispatch(int argc, char** argv) {
 
   CLI::App* listCmd = app.add_subcommand("list", "list studies and presets");
 
+  CompareOptions compare;
+  CLI::App* compareCmd =
+      app.add_subcommand("compare", "finished results of one study kind side by side, with their differences");
+  compareCmd->add_option("dirs", compare.dirs, "two or more result folders; the first is the reference")->required();
+  compareCmd->add_option("--out,-o", compare.outDir, "output folder (default ./silodem-out/compare-<time>)");
+  compareCmd->add_flag("--no-render", "skip the figures and compare.html");
+
   std::string renderDir;
   CLI::App* renderCmd = app.add_subcommand("render", "re-render figures and report of a finished run");
   renderCmd->add_option("dir", renderDir, "result folder")->required();
@@ -114,6 +122,12 @@ int dispatch(int argc, char** argv) {
   if (*referenceCmd) return configReferenceCommand();
   if (*listCmd) return listCommand();
   if (*renderCmd) return renderCommand(renderDir, quiet);
+  if (*compareCmd) {
+    compare.outGiven = compareCmd->count("--out") > 0;
+    compare.render = compareCmd->count("--no-render") == 0;
+    compare.quiet = quiet;
+    return compareCommand(compare);
+  }
   if (*b) {
     validateBenchOptions(bench);
     return bench.savings ? runSavings(bench) : runBench(bench);

@@ -1,5 +1,6 @@
 #include "output_checks.h"
 
+#include <ctime>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -49,7 +50,22 @@ fs::path nearestFolder(const fs::path& p, std::string& why) {
   return {};
 }
 
+std::string timestamp() {
+  const std::time_t t = std::time(nullptr);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y%m%d-%H%M%S", std::localtime(&t));
+  return b;
+}
+
 }  // namespace
+
+// A fresh folder for a run, never one that holds an earlier result.
+std::string freshOutDir(const std::string& study) {
+  const std::string base = "silodem-out/" + study + "-" + timestamp();
+  std::string dir = base;
+  for (int k = 2; fs::exists(dir); ++k) dir = base + "-" + std::to_string(k);
+  return dir;
+}
 
 std::string probeWritable(const std::string& dir) {
   std::string tmpl = (fs::path(dir) / ".silodem-probe-XXXXXX").string();

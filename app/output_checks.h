@@ -4,6 +4,9 @@
 
 namespace silodem::app {
 
+// ./silodem-out/<name>-<local time>, with -2, -3, ... until it names nothing yet.
+std::string freshOutDir(const std::string& name);
+
 // "" when a file can be created (and is removed again) in the folder `dir`, else why not.
 // access(W_OK) is not asked: root passes it on /proc, where no file can be made.
 std::string probeWritable(const std::string& dir);

@@ -27,6 +27,7 @@ add_library(silodem_render STATIC
   src/chart_figure.cpp
   src/chart_ticks.cpp
   src/colour.cpp
+  src/compare_renderer.cpp
   src/gl_overrides.c
   src/histogram_figure.cpp
   src/image_check.cpp
@@ -57,7 +58,8 @@ target_include_directories(silodem_render PUBLIC include PRIVATE src)
 # (which VTK::opengl brings in next). With libGL first every image is black.
 target_link_libraries(silodem_render
   PUBLIC PkgConfig::OSMESA ${VTK_LIBRARIES}
-  PRIVATE silodem_results nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  PUBLIC silodem_results
+  PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(silodem_render PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra>)
 # Registers VTK's factory overrides (OpenGL2 classes, the 2D context device) from these sources;
 # without it a static library fails at run time ("no override found for vtkContextDevice2D").

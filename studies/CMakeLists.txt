@@ -3,6 +3,7 @@
 # rest of studies/: render links this and nothing else of studies.
 add_library(silodem_results STATIC
   src/json_units.cpp
+  src/results/comparison.cpp
   src/results/number_text.cpp
   src/results/replica_stats.cpp
   src/results/snapshot_result.cpp

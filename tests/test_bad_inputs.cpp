@@ -356,6 +356,36 @@ std::vector<Case> cases() {
       {"render_csv_missing_rows", {"render", "run"}, 2, "rows",
        renderFolder(renderResult().dump(), std::string(kCsvHeader) + "0,0.1,0.2,0.5,0.5,1,0.5\n")},
       {"render_csv_no_column", {"render", "run"}, 2, "radius", renderFolder(renderResult().dump(), "id,x,y,z\n0,1,2,3\n")},
+      // compare of folders it cannot compare
+      {"compare_one_folder", {"compare", "run"}, 2, "two or more", renderFolder(renderResult().dump(), "")},
+      {"compare_missing", {"compare", "run", "none"}, 2, "none: no such result folder",
+       renderFolder(renderResult().dump(), "")},
+      {"compare_other_kind", {"compare", "run", "other"}, 2, "is a downward-sweep study",
+       [](const fs::path& d) {
+         renderFolder(renderResult().dump(), "")(d);
+         json r = renderResult();
+         r["study"] = "downward-sweep";
+         put(d / "other" / "result.json", r.dump());
+       }},
+      {"compare_unfinished", {"compare", "run", "other"}, 2, "has not finished",
+       [](const fs::path& d) {
+         renderFolder(renderResult().dump(), "")(d);
+         json r = renderResult();
+         r["complete"] = false;
+         put(d / "other" / "result.json", r.dump());
+       }},
+      {"compare_tradeoff", {"compare", "run", "other"}, 2, "a tradeoff result",
+       [](const fs::path& d) {
+         renderFolder(renderResult().dump(), "")(d);
+         put(d / "other" / "result.json", json{{"study", "tradeoff"}, {"config", json::object()}}.dump());
+       }},
+      {"compare_old_schema", {"compare", "run", "other"}, 2, "schema_version 1",
+       [](const fs::path& d) {
+         renderFolder(renderResult().dump(), "")(d);
+         json r = renderResult();
+         r["schema_version"] = 1;
+         put(d / "other" / "result.json", r.dump());
+       }},
       {"render_figures_is_file", {"render", "run"}, 1, "figures",
        goodRenderFolderWith([](const fs::path& d) { put(d / "run" / "figures", "x"); })},
       {"render_in_use", {"render", "run"}, 2, "another silodem process",

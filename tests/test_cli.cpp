@@ -517,6 +517,26 @@ TEST(CliResume, ReplicasResumeToTheSameResult) {
   if (!HasFailure()) fs::remove_all(root);
 }
 
+// silodem compare on two finished results that differ in one config field.
+TEST(CliCompare, TwoResultsGiveTheTableTheJsonAndTheFigures) {
+  const fs::path root = tempDir("compare");
+  for (const char* seed : {"1", "2"}) {
+    const Outcome o = cli(runArgs(root / seed, 1000, true, {std::string("packing.seed=") + seed}), root / "log");
+    ASSERT_EQ(o.code, 0) << o.err;
+  }
+  const Outcome o = cli({"compare", (root / "1").string(), (root / "2").string(), "--out", (root / "cmp").string()},
+                        root / "log");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("packing.seed"), std::string::npos) << "the config difference is listed: " << o.out;
+  const json c = json::parse(readFile((root / "cmp" / "compare.json").string()));
+  EXPECT_EQ(c["study"], kStudy);
+  EXPECT_EQ(c["config_differences"][0]["key"], "packing.seed");
+  EXPECT_GT(c["numbers"].size(), 9u);
+  for (const char* f : {"compare.html", "figures/compare-stress.png", "figures/compare-sweep-saturation.png"})
+    EXPECT_TRUE(fs::exists(root / "cmp" / f)) << f;
+  if (!HasFailure()) fs::remove_all(root);
+}
+
 // ---- Numerical failure -----------------------------------------------------------------------
 
 TEST(CliNumerical, OverlapStopsWithExit3AndKeepsTheLastGoodCheckpoint) {

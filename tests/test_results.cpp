@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "silodem/studies/json_units.h"
+#include "silodem/studies/results/comparison.h"
 #include "silodem/studies/results/replica_stats.h"
 #include "silodem/studies/results/study_result.h"
 
@@ -208,4 +209,50 @@ TEST(Results, AMalformedPieceIsNamed) {
   j = toJson(snapshot("stop", 11));
   j["saturation_stress"]["value"] = "high";
   EXPECT_THROW(snapshotFromJson(j), ResultFormatError);
+}
+
+TEST(Results, ComparisonJudgesEachDifferenceByItsCombinedStandardError) {
+  auto result = [](const std::string& study, double kappa0, double kappa1, double muWall) {
+    StudyResult r;
+    r.study = study;
+    r.replicas = 2;
+    r.config = {{"model", {{"mu_wall", muWall}}}, {"packing", {{"n", 100}}}};
+    RunSummary a, b;
+    a.label = b.label = "v_s=+0.1";
+    a.wallVelocity = b.wallVelocity = 0.1;
+    a.finalKappa = kappa0;
+    b.finalKappa = kappa1;
+    r.speeds = {summarizeSpeed({a, b})};
+    return r;
+  };
+  // Means 0.40 and 0.46, standard errors 0.01 and 0.02: difference 0.06, sigma sqrt(5e-4).
+  const std::vector<StudyResult> rs{result("upward-sweep", 0.39, 0.41, 0.5), result("upward-sweep", 0.44, 0.48, 0.3)};
+  const Comparison c = compareResults({"A", "B"}, rs);
+  ASSERT_EQ(c.config.size(), 1u);
+  EXPECT_EQ(c.config[0].key, "model.mu_wall");
+  const ComparedNumber* kappa = nullptr;
+  for (const ComparedNumber& n : c.numbers)
+    if (n.group == "v_s=+0.1" && n.key == "final_kappa") kappa = &n;
+  ASSERT_NE(kappa, nullptr);
+  EXPECT_NEAR(kappa->difference[1], 0.06, 1e-12);
+  EXPECT_NEAR(kappa->sigma[1], std::sqrt(5e-4), 1e-12);
+  EXPECT_NEAR(kappa->z[1], 0.06 / std::sqrt(5e-4), 1e-9);  // 2.68: beyond two standard errors
+  EXPECT_TRUE(kappa->beyondTwoSigma());
+  // One replica has no standard error: the difference cannot be judged.
+  std::vector<StudyResult> single = rs;
+  single[1].speeds = {summarizeSpeed({RunSummary{}})};
+  single[1].speeds[0].wallVelocity = 0.1;
+  for (const ComparedNumber& n : compareResults({"A", "B"}, single).numbers)
+    if (n.key == "final_kappa") EXPECT_TRUE(std::isnan(n.z[1]));
+  // Another study kind is refused, naming both.
+  try {
+    compareResults({"A", "B"}, {rs[0], result("downward-sweep", 0.4, 0.4, 0.5)});
+    FAIL();
+  } catch (const ResultFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("B is a downward-sweep study"), std::string::npos) << e.what();
+  }
+  // A speed the other result lacks is listed, not compared.
+  std::vector<StudyResult> other = rs;
+  other[1].speeds[0].wallVelocity = 0.01;
+  EXPECT_EQ(compareResults({"A", "B"}, other).unmatched, (std::vector<std::string>{"v_s=+0.1"}));
 }

@@ -10,6 +10,10 @@
 
 namespace silodem::render::detail {
 
+std::string meanText(double mean, double sem) {
+  return std::isfinite(sem) ? fmt(mean, 4) + " \u00b1 " + fmt(sem, 2) : fmt(mean, 4);
+}
+
 std::string signedFmt(double v) { return (std::isfinite(v) && v > 0 ? "+" : "") + fmt(v); }
 
 std::string slug(const std::string& s) {

@@ -42,6 +42,9 @@ using Snapshot = studies::SnapshotResult;
 
 // ---- small text and layout helpers (study_figure_text.cpp) ----
 
+// "0.412 \u00b1 0.009" with a standard error, the value alone without one (NaN).
+std::string meanText(double mean, double sem);
+
 std::string signedFmt(double v);
 
 // File-name safe: letters, digits, '-', '_', '.'; '+' becomes 'p' so that signs survive.

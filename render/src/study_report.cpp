@@ -14,7 +14,7 @@ namespace silodem::render::detail {
 
 // "0.412 +- 0.009" with a standard error, the mean alone without one.
 std::string StudyFigures::meanText(const studies::ReplicaStat& s) {
-  return std::isfinite(s.sem) ? fmt(s.mean, 4) + " \u00b1 " + fmt(s.sem, 2) : fmt(s.mean, 4);
+  return detail::meanText(s.mean, s.sem);
 }
 
 std::vector<std::vector<std::string>> StudyFigures::initialRows(const studies::InitialSummary& s) {

@@ -85,33 +85,16 @@ PackingResult packingFromJson(const json& p) {
   return out;
 }
 
-// The initial summary's numbers: key, unit and where they are kept.
-struct InitialField {
-  const char* key;
-  const char* unit;
-  ReplicaStat InitialSummary::*member;
-};
-const InitialField kInitialFields[] = {
-    {"saturation_stress", "mg/d^2", &InitialSummary::saturationStress},
-    {"height", "d", &InitialSummary::height},
-    {"apparent_mass", "1", &InitialSummary::apparentMass},
-    {"packing_fraction", "1", &InitialSummary::packingFraction},
-    {"janssen_kappa", "1", &InitialSummary::janssenKappa},
-    {"janssen_l", "d", &InitialSummary::janssenL},
-    {"vanel_clement_kappa", "1", &InitialSummary::vanelClementKappa},
-    {"vanel_clement_l", "d", &InitialSummary::vanelClementL},
-    {"vanel_clement_a", "d", &InitialSummary::vanelClementA}};
-
 json toJson(const InitialSummary& s) {
   json j = {{"best_fit", s.bestFit}};
-  for (const InitialField& f : kInitialFields) j[f.key] = toJson(s.*f.member, f.unit);
+  for (const InitialField& f : initialFields()) j[f.key] = toJson(s.*f.member, f.unit);
   return j;
 }
 
 InitialSummary initialFromJson(const json& j) {
   InitialSummary s;
   s.bestFit = readMember<std::vector<std::string>>(j, "best_fit");
-  for (const InitialField& f : kInitialFields)
+  for (const InitialField& f : initialFields())
     s.*f.member = readingPart(f.key, [&] { return replicaStatFromJson(j.at(f.key)); });
   return s;
 }
@@ -119,6 +102,20 @@ InitialSummary initialFromJson(const json& j) {
 double fitValue(const FitResult& f, double FitResult::*member) { return f.ok ? f.*member : kNoValue; }
 
 }  // namespace
+
+const std::vector<InitialField>& initialFields() {
+  static const std::vector<InitialField> fields{
+      {"saturation_stress", "mg/d^2", &InitialSummary::saturationStress},
+      {"height", "d", &InitialSummary::height},
+      {"apparent_mass", "1", &InitialSummary::apparentMass},
+      {"packing_fraction", "1", &InitialSummary::packingFraction},
+      {"janssen_kappa", "1", &InitialSummary::janssenKappa},
+      {"janssen_l", "d", &InitialSummary::janssenL},
+      {"vanel_clement_kappa", "1", &InitialSummary::vanelClementKappa},
+      {"vanel_clement_l", "d", &InitialSummary::vanelClementL},
+      {"vanel_clement_a", "d", &InitialSummary::vanelClementA}};
+  return fields;
+}
 
 InitialSummary summarizeInitial(const std::vector<PackingResult>& packings) {
   InitialSummary s;
@@ -137,7 +134,7 @@ InitialSummary summarizeInitial(const std::vector<PackingResult>& packings) {
     for (int k = 0; k < 9; ++k) v[k].push_back(values[k]);
     s.bestFit.push_back(n.bestFit);
   }
-  for (int k = 0; k < 9; ++k) s.*kInitialFields[k].member = replicaStat(v[k]);
+  for (int k = 0; k < 9; ++k) s.*initialFields()[k].member = replicaStat(v[k]);
   return s;
 }
 

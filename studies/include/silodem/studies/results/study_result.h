@@ -53,6 +53,14 @@ struct InitialSummary {
 };
 InitialSummary summarizeInitial(const std::vector<PackingResult>& packings);
 
+// Each number of InitialSummary: its key in JSON, its unit and its member, in SCHEMA.md's order.
+struct InitialField {
+  const char* key;
+  const char* unit;
+  ReplicaStat InitialSummary::*member;
+};
+const std::vector<InitialField>& initialFields();
+
 struct StudyResult {
   int schemaVersion = kResultSchemaVersion;
   std::string study, preset;
