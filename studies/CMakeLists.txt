@@ -8,6 +8,8 @@ add_library(silodem_results STATIC
   src/results/snapshot_result.cpp
   src/results/stress_laws.cpp
   src/results/study_result.cpp
+  src/results/tradeoff_quantities.cpp
+  src/results/tradeoff_result.cpp
   src/results/wall_run_result.cpp
 )
 target_include_directories(silodem_results PUBLIC include)

@@ -6,8 +6,6 @@ namespace silodem::studies {
 
 using nlohmann::json;
 
-namespace {
-
 json toJson(const ProvenanceResult& p) {
   json j = {{"version", p.version}, {"commit", p.commit}, {"build_type", p.buildType},
             {"threads", p.threads}, {"start_time", p.startTime}};
@@ -37,8 +35,6 @@ ProvenanceResult provenanceFromJson(const json& j) {
   }
   return p;
 }
-
-}  // namespace
 
 json toJson(const PourInfo& p) {
   return {{"base_grains", p.baseGrains},

@@ -76,6 +76,9 @@ struct StudyResult {
 // position within each replica; a replica whose runs are not all done is left out.
 void summarize(StudyResult& r);
 
+// Also the tradeoff's (tradeoff_result.h).
+nlohmann::json toJson(const ProvenanceResult& p);
+ProvenanceResult provenanceFromJson(const nlohmann::json& j);
 nlohmann::json toJson(const PourInfo& p);
 PourInfo pourInfoFromJson(const nlohmann::json& j);
 nlohmann::json toJson(const StudyResult& r);
