@@ -24,7 +24,6 @@
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/strict_json.h"
 #include "silodem/studies/study.h"
-#include "silodem/studies/tradeoff.h"
 #ifdef SILODEM_HAVE_RENDER
 #include "silodem/render/study_renderer.h"
 #endif
@@ -99,32 +98,6 @@ int finishStudy(const std::function<void(studies::StudyOptions&)>& run, studies:
     std::printf("report:  %s/report.html\n", outDir.c_str());
   }
   return rcode;
-}
-
-// A tradeoff keeps no checkpoint: its result.json, "complete": false, is where it continues.
-bool tradeoffInterrupted(const std::string& dir) {
-  try {
-    const nlohmann::json r = studies::parseStrictJson(studies::readFile(dir + "/result.json"));
-    return r.is_object() && r.value("study", "") == "tradeoff" && !r.value("complete", true);
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-int resumeTradeoffCommand(const ResumeOptions& o) {
-  if (const std::string why = probeWritable(o.dir); !why.empty()) {
-    std::fprintf(stderr, "silodem: resume: %s: %s\n", o.dir.c_str(), why.c_str());
-    return kExitBadInput;
-  }
-  if (!o.quiet) std::fprintf(stderr, "silodem: resuming the tradeoff in %s from its result.json\n", o.dir.c_str());
-  studies::StudyOptions so;
-  so.outDir = o.dir;
-  so.packingCache = (fs::absolute(o.dir).parent_path() / "packings").string();
-  return finishStudy(
-      [&](studies::StudyOptions& opt) {
-        studies::resumeTradeoff(opt.outDir, opt);
-      },
-      so, "tradeoff", !o.noRender, o.quiet);
 }
 
 // The checkpoint must belong to the run whose result.json is in the folder: a checkpoint of
@@ -261,7 +234,6 @@ int resumeCommand(const ResumeOptions& o) {
     return kExitBadInput;
   }
   const bool hasCheckpoint = fs::symlink_status(path, ec).type() != fs::file_type::not_found && !ec;
-  if (!hasCheckpoint && tradeoffInterrupted(o.dir)) return resumeTradeoffCommand(o);
   if (!hasCheckpoint) {
     std::string why = "no checkpoint to resume from";
     try {

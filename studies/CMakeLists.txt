@@ -29,6 +29,11 @@ add_library(silodem_studies
   src/study.cpp
   src/scene_checks.cpp
   src/tradeoff.cpp
+  src/tradeoff_analysis.cpp
+  src/tradeoff_probes.cpp
+  src/tradeoff_recommendations.cpp
+  src/tradeoff_runner.cpp
+  src/tradeoff_sweeps.cpp
   src/strict_json.cpp
   src/config_bounds.cpp
   src/config_io.cpp

@@ -580,9 +580,36 @@ TEST(CliTradeoff, SigtermDuringThePourLeavesAResumableResult) {
   const json partial = json::parse(readFile((out / "result.json").string()));
   EXPECT_FALSE(partial.at("complete"));
   EXPECT_TRUE(partial.at("runs").empty());
-  EXPECT_FALSE(fs::exists(out / "runs" / "stop.state")) << "the pour's stop state was left behind";
+  // The pour wrote the tradeoff's checkpoint, as a sweep's would: the resume pours again.
+  EXPECT_TRUE(fs::exists(out / "checkpoint.state"));
   const Outcome resumed = cli({"resume", out.string(), "--no-render", "--quiet"}, dir / "log2");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_TRUE(json::parse(readFile((out / "result.json").string())).at("complete"));
+  EXPECT_FALSE(fs::exists(out / "checkpoint.state"));
+  fs::remove_all(dir);
+}
+
+TEST(CliTradeoff, KilledAfterACheckpointResumesToTheSameNumbers) {
+  const fs::path dir = tempDir("tradeoff-kill");
+  const std::vector<std::string> grid{"tradeoff.skins=[]", "tradeoff.noise_replicas=0"};
+  const Outcome whole = cli(tradeoffArgs(dir / "whole", grid), dir / "log0");
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  // Killed right after the checkpoint that follows the base run (the first is the start's).
+  const fs::path out = dir / "killed";
+  const Outcome killed = cli(tradeoffArgs(out, grid), dir / "log1", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=between:2"});
+  ASSERT_EQ(killed.code, 137) << killed.err;
+  const Outcome resumed = cli({"resume", out.string(), "--quiet"}, dir / "log2");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_FALSE(fs::exists(out / "figures")) << "the run said --no-render; its resume renders nothing either";
+  const json a = json::parse(readFile((dir / "whole" / "result.json").string()));
+  const json b = json::parse(readFile((out / "result.json").string()));
+  EXPECT_EQ(b.at("provenance").at("resumes"), 1);
+  ASSERT_EQ(a.at("runs").size(), 3u);  // base, dt 1e-4 (= base), dt 2e-4
+  ASSERT_EQ(b.at("runs").size(), a["runs"].size());
+  for (size_t k = 0; k < a["runs"].size(); ++k) {
+    EXPECT_EQ(b["runs"][k]["results"], a["runs"][k]["results"]) << a["runs"][k]["tag"];
+    EXPECT_EQ(b["runs"][k]["errors"], a["runs"][k]["errors"]) << a["runs"][k]["tag"];
+  }
+  EXPECT_EQ(b.at("recommendations"), a.at("recommendations"));
   fs::remove_all(dir);
 }

@@ -1,8 +1,9 @@
 // The tradeoff study end to end on a minimal grid (two dt, two skins, two replicas of each, 300
 // grains): the skin changes nothing at all (errors and their paired uncertainty exactly 0), a
 // larger dt costs restitution and energy accuracy at the rate velocity Verlet predicts, the
-// replicas differ (the chaos they are there to measure), and a tradeoff stopped between runs
-// and resumed ends with the same results as one never stopped.
+// replicas differ (the chaos they are there to measure), and a tradeoff stopped within a run
+// and resumed from its checkpoint ends with the same results as one never stopped; the
+// result's JSON form reads back as written.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -12,9 +13,13 @@
 #include <unistd.h>
 
 #include "silodem/studies/atomic_file.h"
+#include "silodem/studies/checkpoint.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/json_units.h"
 #include "silodem/studies/study.h"
 #include "silodem/studies/tradeoff.h"
+#include "silodem/studies/tradeoff_analysis.h"
+#include "silodem/studies/tradeoff_recommendations.h"
 
 using namespace silodem::studies;
 using nlohmann::json;
@@ -140,14 +145,14 @@ TEST_F(TradeoffGrid, ALargerTimestepCostsAccuracyAsVerletPredicts) {
   EXPECT_TRUE(found);
 }
 
-TEST_F(TradeoffGrid, StoppedBetweenRunsAndResumedEndsTheSame) {
+TEST_F(TradeoffGrid, StoppedWithinARunAndResumedEndsTheSame) {
   const fs::path dir = tempDir("tradeoff-resume");
   const StudyConfig c = minimalGrid();
   StudyOptions o;
   o.outDir = (dir / "out").string();
   o.packingCache = (*dir_ / "packings").string();  // the packing is the same: shared
   const std::string resultPath = o.outDir + "/result.json";
-  // Stop as soon as two settings are in the result.
+  // Stop as soon as two settings are in the result: within the wall run of the third.
   o.control.stopRequested = [&] {
     if (!fs::exists(resultPath)) return false;
     return json::parse(readFile(resultPath)).at("runs").size() >= 2;
@@ -158,10 +163,17 @@ TEST_F(TradeoffGrid, StoppedBetweenRunsAndResumedEndsTheSame) {
   ASSERT_GE(partial.at("runs").size(), 2u);
   ASSERT_LT(partial.at("runs").size(), 5u);
 
+  // The checkpoint, not the partial result, is what a resume reads: it holds every replica run
+  // that finished (the base setting's two) and was written by the interrupted wall run.
+  const std::string cpPath = checkpointPath(o.outDir);
+  const CheckpointData cp = loadCheckpointFile(cpPath);
+  EXPECT_EQ(cp.header.at("phase").at("tag"), "move");
+  EXPECT_EQ(cp.header.at("study").at("finished_replicas").size(), 2u);
+  EXPECT_EQ(checkpointConfig(cp, cpPath).json, toJson(c));
+
   o.control.stopRequested = {};
-  ResolvedConfig rc;
-  const json resumed = resumeTradeoff(o.outDir, o, &rc);
-  EXPECT_EQ(rc.json, toJson(c));
+  o.packingCache.clear();  // the checkpoint names it
+  const json resumed = resumeStudy(cp, o);
   EXPECT_TRUE(resumed.at("complete"));
   EXPECT_EQ(resumed.at("provenance").at("resumes"), 1);
   ASSERT_EQ(resumed.at("runs").size(), result_->at("runs").size());
@@ -171,9 +183,60 @@ TEST_F(TradeoffGrid, StoppedBetweenRunsAndResumedEndsTheSame) {
     EXPECT_EQ(resumed["runs"][k]["errors"], (*result_)["runs"][k]["errors"]) << resumed["runs"][k]["tag"];
   }
   EXPECT_EQ(resumed.at("recommendations"), result_->at("recommendations"));
-  // Nothing left to resume.
-  EXPECT_THROW(resumeTradeoff(o.outDir, o), StateFileError);
+  EXPECT_EQ(json::parse(readFile(resultPath)), resumed);
+  // Nothing left to resume: the checkpoint went with the complete result.
+  EXPECT_FALSE(fs::exists(cpPath));
+  EXPECT_THROW(loadCheckpointFile(cpPath), StateFileError);
   fs::remove_all(dir);
+}
+
+TEST_F(TradeoffGrid, ACheckpointWithoutTheTradeoffsProgressIsRefused) {
+  const fs::path dir = tempDir("tradeoff-bad-checkpoint");
+  const StudyConfig c = minimalGrid();
+  CheckpointData cp;
+  cp.header = {{"kind", "checkpoint"},
+               {"format", 1},
+               {"study", {{"config", toJson(c)}, {"packing_cache", (*dir_ / "packings").string()}}},
+               {"phase", {{"tag", "between"}}}};
+  StudyOptions o;
+  o.outDir = (dir / "out").string();
+  try {
+    resumeStudy(cp, o);
+    ADD_FAILURE() << "a checkpoint without finished runs was resumed";
+  } catch (const StateFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.state: not a valid silodem checkpoint: the tradeoff's progress"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("finished_replicas"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST_F(TradeoffGrid, TheResultReadsBackAsItWasWritten) {
+  const TradeoffResult typed = tradeoffResultFromJson(*result_);
+  EXPECT_EQ(toJson(typed), *result_);
+  EXPECT_EQ(typed.runs.size(), 5u);
+  EXPECT_EQ(typed.base.replicas, 2);
+  // Another schema is refused, naming the version found and the one read.
+  json old = *result_;
+  old["schema_version"] = 1;
+  try {
+    (void)tradeoffResultFromJson(old);
+    ADD_FAILURE() << "schema_version 1 was read";
+  } catch (const ResultFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema_version 1 is not the version 2 this build reads"), std::string::npos)
+        << e.what();
+  }
+  // A piece missing is named, with where it is.
+  json broken = *result_;
+  broken["runs"][2]["replicas"][1].erase("results");
+  try {
+    (void)tradeoffResultFromJson(broken);
+    ADD_FAILURE() << "a replica without results was read";
+  } catch (const ResultFormatError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("runs[2].replicas[1]: ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'results'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TradeoffConfig, BadGridValuesNameTheField) {
@@ -206,23 +269,26 @@ TEST(TradeoffConfig, BadGridValuesNameTheField) {
 namespace {
 
 // A dt sweep of hand-made runs: each with a kappa error and its one-sigma uncertainty.
-json syntheticDtSweep(const std::vector<std::array<double, 3>>& dtErrorSigma) {
-  json runs = json::array();
-  for (const auto& [dt, e, u] : dtErrorSigma)
-    runs.push_back({{"sweep", "dt"},
-                    {"value", dt},
-                    {"unit", "tau"},
-                    {"tag", "dt_" + std::to_string(dt)},
-                    {"status", "ok"},
-                    {"reference", e == 0},
-                    {"errors", {{"kappa", e}}},
-                    {"error_uncertainty", {{"kappa", u}}}});
-  return {{"runs", runs},
-          {"base", {{"replicas", 3}}},
-          {"noise_floor", {{"nudged_rms", {{"kappa", 0.2}}}}}};
+TradeoffResult syntheticDtSweep(const std::vector<std::array<double, 3>>& dtErrorSigma) {
+  TradeoffResult r;
+  for (const auto& [dt, e, u] : dtErrorSigma) {
+    TradeoffRun run;
+    run.sweep = "dt";
+    run.value = dt;
+    run.unit = "tau";
+    run.tag = "dt_" + std::to_string(dt);
+    run.status = "ok";
+    run.reference = e == 0;
+    run.errors = {{"kappa", e}};
+    run.errorUncertainty = {{"kappa", u}};
+    r.runs.push_back(run);
+  }
+  r.base.replicas = 3;
+  r.noiseFloor.nudgedRms = {{"kappa", 0.2}};
+  return r;
 }
 
-std::string kappaLine(const json& result, double tol) {
+std::string kappaLine(const TradeoffResult& result, double tol) {
   for (const std::string& l : tradeoffRecommendations(result, {tol}))
     if (l.rfind("for kappa", 0) == 0) return l;
   return "";
@@ -232,14 +298,14 @@ std::string kappaLine(const json& result, double tol) {
 
 TEST(TradeoffRecommendations, CountOnlySettingsSurelyWithinTheTolerance) {
   // 1 % +- 2 x 0.5 % is surely within 5 %; 4 % +- 2 x 1 % might not be: dt stops at 2e-4.
-  const json r = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.01, 0.005}, {4e-4, 0.04, 0.01}, {8e-4, 0.3, 0.01}});
+  const TradeoffResult r = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.01, 0.005}, {4e-4, 0.04, 0.01}, {8e-4, 0.3, 0.01}});
   const std::string l = kappaLine(r, 0.05);
   EXPECT_NE(l.find("dt at most 0.0002 tau"), std::string::npos) << l;
   EXPECT_NE(l.find("dt = 0.0004 tau is off by 4 % +- 2 %: undecided at this precision"), std::string::npos) << l;
   // ...and where the grid surely breaks it.
   EXPECT_NE(l.find("undecided at this precision; surely not 0.0008 tau: off by 30 % +- 2 %)"), std::string::npos) << l;
   // Surely beyond: not called undecided.
-  const json r2 = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.2, 0.01}});
+  const TradeoffResult r2 = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.2, 0.01}});
   const std::string l2 = kappaLine(r2, 0.05);
   EXPECT_NE(l2.find("dt: only the reference 0.0001 tau (dt = 0.0002 tau is off by 20 % +- 2 %)"), std::string::npos)
       << l2;
@@ -251,3 +317,4 @@ TEST(TradeoffRecommendations, CountOnlySettingsSurelyWithinTheTolerance) {
             std::string::npos)
       << l;
 }
+

@@ -313,8 +313,8 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
 
 nlohmann::json runStudy(const StudyConfig& cfg, const StudyOptions& opt) {
   const nlohmann::json cfgJson = toJson(cfg);
-  // A grid of small runs, resumed run by run from its result.json (tradeoff.h).
-  if (cfg.study == "tradeoff") return runTradeoff(cfg, cfgJson, opt);
+  // A grid of small runs with a checkpoint of its own (tradeoff.h).
+  if (cfg.study == "tradeoff") return toJson(runTradeoff(cfg, cfgJson, opt));
   return execute(cfg, cfgJson, opt, nullptr);
 }
 
@@ -328,6 +328,7 @@ nlohmann::json resumeStudy(const CheckpointData& checkpoint, const StudyOptions&
       throw StateFileError(cpPath + ": not a valid silodem checkpoint: it names no packing cache");
     opt.packingCache = st["packing_cache"].get<std::string>();
   }
+  if (rc.config.study == "tradeoff") return toJson(resumeTradeoff(rc.config, rc.json, checkpoint, opt));
   return execute(rc.config, rc.json, opt, &checkpoint);
 }
 

@@ -27,42 +27,40 @@
 //   speed      from the base packing, all to the same wall distance; reference: the slowest
 // Restitution (the worst of 16 impact phases) and energy drift are properties of the model and
 // dt, measured apart from the runs and without noise.
-#include <string>
-#include <vector>
-
+//
+// Where the parts are: tradeoff.cpp (the grid), tradeoff_runner.cpp (running a setting),
+// tradeoff_probes.cpp (restitution, energy drift), tradeoff_analysis.h (statistics, errors,
+// noise floor, Pareto fronts), tradeoff_recommendations.h (the advice in words), and
+// results/tradeoff_result.h (the result's structs and JSON).
 #include <nlohmann/json.hpp>
 
-#include "silodem/studies/config_io.h"
+#include "silodem/studies/checkpoint.h"
+#include "silodem/studies/results/tradeoff_result.h"
 #include "silodem/studies/study.h"
 #include "silodem/studies/study_config.h"
 
 namespace silodem::studies {
 
-// Runs the grid of cfg.tradeoff and returns the result, also written to
-// options.outDir/result.json (atomically, after every run, "complete": false until the end):
-// {"schema_version", "study": "tradeoff", "preset", "config", "complete", "provenance",
-//  "machine", "base", "quantities": [...], "packings": [...],
-//  "runs": [{"sweep", "value", "unit", "tag", "reference", "status", "wall_seconds",
-//            "particle_steps_per_second", "results", "results_sem", "errors",
-//            "error_uncertainty", "replicas": [...], ...}, ...],
-//  "noise_floor": {...}, "pareto": {...}, "recommendations": ["for kappa ... within 5 %: ...", ...]}
-// Packings come from (and go to) options.packingCache. `previous`: the result.json of an
-// interrupted session of the same config; its finished replica runs are taken as they are.
+// Runs the grid of cfg.tradeoff (its resolved JSON: cfgJson) and returns the result, also
+// written to options.outDir/result.json (atomically, after every setting, "complete": false
+// until the end). Packings come from (and go to) options.packingCache.
+//
+// Resumable as the sweep studies are (study.h): options.outDir/checkpoint.state holds the
+// finished replica runs, written after each of them (and by the pours and wall runs, when
+// checkpoint_interval falls due within them or a stop is asked); resumeStudy() continues from
+// it, running again the pour or run that was interrupted, to the same numbers. The checkpoint
+// goes when the grid is complete. options.checkpoints is not consulted: a grid without its
+// checkpoint could not be resumed.
+//
 // A run that fails numerically is recorded with its status and the grid goes on. Throws
-// StopRequested (after writing result.json) when options.control.stopRequested says so.
-nlohmann::json runTradeoff(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& options,
-                           const nlohmann::json* previous = nullptr);
+// StopRequested (after writing the checkpoint and result.json) when
+// options.control.stopRequested says so, StudyError when the base packing cannot be made.
+TradeoffResult runTradeoff(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& options);
 
-// Continues the interrupted tradeoff in outDir (its result.json, "complete": false). Throws
-// StateFileError when there is none to continue, ConfigError when this build refuses its config.
-// `config`, if given, receives the config it continues.
-nlohmann::json resumeTradeoff(const std::string& outDir, const StudyOptions& options,
-                              ResolvedConfig* config = nullptr);
-
-// The recommendation lines for a tradeoff result (its "runs"), in the form
-// "for kappa after relaxation within 5 %: dt at most 2e-4 tau (dt = 4.5e-4 tau is off by ...),
-// k_n at least 2e4 mg/d, ...". Exposed so that a stored result can be re-summarised with other
-// tolerances.
-std::vector<std::string> tradeoffRecommendations(const nlohmann::json& result, const std::vector<double>& tolerances);
+// Continues the interrupted tradeoff of `checkpoint` (loaded from checkpointPath(outDir)),
+// whose config, read by this build, is cfg and cfgJson (checkpointConfig()). Throws as
+// runTradeoff, and StateFileError when the checkpoint holds no tradeoff progress.
+TradeoffResult resumeTradeoff(const StudyConfig& cfg, const nlohmann::json& cfgJson, const CheckpointData& checkpoint,
+                              const StudyOptions& options);
 
 }  // namespace silodem::studies
