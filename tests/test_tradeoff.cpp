@@ -2,11 +2,14 @@
 // grains): the skin changes nothing at all (errors and their paired uncertainty exactly 0), a
 // larger dt costs restitution and energy accuracy at the rate velocity Verlet predicts, the
 // replicas differ (the chaos they are there to measure), and a tradeoff stopped within a run
-// and resumed from its checkpoint ends with the same results as one never stopped; the
-// result's JSON form reads back as written.
+// and resumed from its checkpoint ends with the same results as one never stopped. Then its
+// analysis and recommendations apart, on hand-made runs whose answers are known, and the
+// result's JSON form.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -318,3 +321,176 @@ TEST(TradeoffRecommendations, CountOnlySettingsSurelyWithinTheTolerance) {
       << l;
 }
 
+TEST(TradeoffRecommendations, SayWhyASettingHasNoValue) {
+  TradeoffResult r = syntheticDtSweep({{1e-4, 0, 0}, {2e-4, 0.01, 0.001}, {4e-4, 0.02, 0.001}});
+  r.runs[2].status = "numerical failure: overlap";
+  r.runs[2].errors.clear();
+  EXPECT_NE(kappaLine(r, 0.05).find("dt at most 0.0002 tau (dt = 0.0004 tau is numerical failure: overlap)"),
+            std::string::npos)
+      << kappaLine(r, 0.05);
+  // A reference without a value decides nothing.
+  r.runs[0].errors["kappa"] = kNoValue;
+  EXPECT_NE(kappaLine(r, 0.05).find("dt: no value at the reference"), std::string::npos) << kappaLine(r, 0.05);
+  // Energy drift is a value below the tolerance, not an error within it.
+  const std::vector<std::string> lines = tradeoffRecommendations(r, {0.01});
+  EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.rfind("for energy drift below 1 %: ", 0) == 0;
+  }));
+}
+
+// ---- The analysis on hand-made runs ----------------------------------------------------------
+
+namespace {
+
+TradeoffReplica replica(int nudge, double kappa, double seconds = 2, int64_t steps = 1000) {
+  TradeoffReplica r;
+  r.nudge = nudge;
+  r.status = "ok";
+  r.wallSeconds = seconds;
+  r.particleSteps = steps;
+  r.results = {{"kappa", kappa}};
+  return r;
+}
+
+// An ok run of `sweep` whose kappa replicas are given, summed up as the runner does.
+TradeoffRun runOf(const std::string& sweep, double value, const std::vector<double>& kappas, bool reference = false,
+                  double radius = 3) {
+  TradeoffRun r;
+  r.sweep = sweep;
+  r.value = value;
+  r.tag = sweep + "_" + std::to_string(value);
+  r.reference = reference;
+  r.setting = TradeoffSetting{};
+  r.setting->scene.radius = radius;
+  for (size_t k = 0; k < kappas.size(); ++k) r.replicas.push_back(replica(static_cast<int>(k), kappas[k]));
+  summariseReplicas(r);
+  return r;
+}
+
+}  // namespace
+
+TEST(TradeoffAnalysis, ReplicasAddUpToTheirMeanAndItsStandardError) {
+  TradeoffRun r = runOf("dt", 1e-4, {1, 2, 3});
+  r.replicas[2].wallSeconds = 5;  // 2 + 2 + 5
+  r.replicas[2].particleSteps = 1001;
+  summariseReplicas(r);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_DOUBLE_EQ(r.results.at("kappa"), 2.0);
+  EXPECT_DOUBLE_EQ(r.resultsSem.at("kappa"), 1 / std::sqrt(3.0));  // s = 1 over sqrt(3) runs
+  EXPECT_DOUBLE_EQ(r.wallSeconds, 3.0);                              // one run: the mean
+  EXPECT_EQ(r.particleSteps, 1000);                                  // 3001 / 3, rounded
+  EXPECT_DOUBLE_EQ(r.particleStepsPerSecond, 3001 / 9.0);
+  // One replica without a value voids the mean; one run has no standard error.
+  r.replicas[1].results["kappa"] = kNoValue;
+  summariseReplicas(r);
+  EXPECT_TRUE(std::isnan(r.results.at("kappa")));
+  EXPECT_TRUE(std::isnan(runOf("dt", 1e-4, {2}).resultsSem.at("kappa")));
+  // A failed replica is the run's status.
+  r.replicas[2].status = "numerical failure: x";
+  summariseReplicas(r);
+  EXPECT_EQ(r.status, "numerical failure: x");
+}
+
+TEST(TradeoffAnalysis, AnErrorAndItsUncertaintyFromKnownReplicas) {
+  // Paired replicas (the same nudges): the differences 0.1 and 0.3 have mean 0.2 and standard
+  // error 0.1, against the reference's mean 2.1.
+  std::vector<TradeoffRun> runs{runOf("dt", 1e-4, {2.0, 2.2}, true), runOf("dt", 2e-4, {2.1, 2.5})};
+  fillErrors(runs);
+  EXPECT_NEAR(runs[1].error("kappa"), 0.2 / 2.1, 1e-15);
+  EXPECT_NEAR(runs[1].uncertainty("kappa"), 0.1 / 2.1, 1e-15);
+  EXPECT_EQ(runs[1].errorsRelativeTo, runs[0].tag);
+  EXPECT_EQ(runs[0].error("kappa"), 0.0);  // the reference against itself: exact
+  EXPECT_EQ(runs[0].uncertainty("kappa"), 0.0);
+
+  // Unpaired (other nudges): from the two standard errors, 0.1 of the reference's mean and 0.2
+  // of the run's, sqrt(0.1^2 + 0.2^2) / 2.1.
+  for (TradeoffReplica& rep : runs[1].replicas) rep.nudge += 5;
+  fillErrors(runs);
+  EXPECT_NEAR(runs[1].uncertainty("kappa"), std::sqrt(0.05) / 2.1, 1e-15);
+
+  // The size sweep compares quantities that scale with R divided by it: l = 3 d at R = 3 d
+  // is no error against l = 4 d at R = 4 d.
+  std::vector<TradeoffRun> sizes{runOf("size", 300, {1}, false, 3), runOf("size", 700, {1}, true, 4)};
+  sizes[0].results["janssen_l"] = 3;
+  sizes[1].results["janssen_l"] = 4;
+  fillErrors(sizes);
+  EXPECT_DOUBLE_EQ(sizes[0].error("janssen_l"), 0.0);
+
+  // Without an ok reference there are no errors.
+  runs[0].status = "failed: x";
+  fillErrors(runs);
+  EXPECT_TRUE(runs[1].errors.empty());
+}
+
+TEST(TradeoffAnalysis, ModelPropertiesAreComparedWithoutNoise) {
+  std::vector<TradeoffRun> runs{runOf("dt", 1e-4, {2}, true), runOf("dt", 2e-4, {2})};
+  for (TradeoffRun& r : runs) {
+    r.results["energy_drift"] = 0.003;
+    r.resultsSem["energy_drift"] = 0;
+    r.results["restitution"] = 0.9;
+    r.resultsSem["restitution"] = 0;
+  }
+  runs[0].restitutionMin = 0.89;
+  runs[0].restitutionMax = 0.9;
+  runs[1].restitutionMin = 0.81;  // the worst phase, 0.09 below the reference's mean
+  runs[1].restitutionMax = 0.95;
+  fillErrors(runs);
+  EXPECT_DOUBLE_EQ(runs[1].error("energy_drift"), 0.003);  // the drift is its own error
+  EXPECT_NEAR(runs[1].error("restitution"), 0.09 / 0.9, 1e-15);
+  EXPECT_EQ(runs[1].uncertainty("restitution"), 0.0);
+}
+
+TEST(TradeoffAnalysis, TheNoiseFloorOfOneRun) {
+  std::vector<TradeoffRun> runs{runOf("base", 0, {2}), runOf("replica", 1, {2.2}), runOf("replica", 2, {1.6}),
+                                runOf("replica", -1, {3})};
+  runs[0].isBase = true;
+  runs[1].tag = "replica_nudged_1e-9_1";
+  runs[2].tag = "replica_nudged_1e-9_2";
+  runs[3].tag = "seed+1";
+  fillErrors(runs);
+  const TradeoffNoiseFloor floor = noiseFloor(runs);
+  EXPECT_NEAR(floor.nudgedMax.at("kappa"), 0.2, 1e-15);                         // |1.6 - 2| / 2
+  EXPECT_NEAR(floor.nudgedRms.at("kappa"), std::sqrt((0.01 + 0.04) / 2), 1e-15);  // the seed's 0.5 not in it
+  EXPECT_DOUBLE_EQ(floor.replicaErrors.at("seed+1").at("kappa"), 0.5);
+  EXPECT_EQ(floor.nudgedMax.count("restitution"), 0u);  // model properties have no noise
+
+  // One run a setting: the errors' uncertainty is that noise, with the seed's for the size sweep.
+  std::vector<TradeoffRun> grid{runOf("dt", 1e-4, {2}, true), runOf("dt", 2e-4, {2.5}),
+                                runOf("size", 300, {2.5}), runOf("size", 700, {2}, true)};
+  fillErrors(grid);
+  noiseUncertainty(grid, floor);
+  EXPECT_DOUBLE_EQ(grid[1].uncertainty("kappa"), floor.nudgedRms.at("kappa"));
+  EXPECT_NEAR(grid[2].uncertainty("kappa"), std::sqrt(0.025 + 0.25), 1e-15);
+  EXPECT_EQ(grid[0].uncertainty("kappa"), 0.0);  // an error of exactly 0 stays exact
+}
+
+TEST(TradeoffAnalysis, AParetoFrontOfKnownPoints) {
+  // (cost, error): A (1, 0.5), B (2, 0.3), C (3, 0.4) beaten by B, D (4, 0.1); E costs nothing
+  // but equals its reference, F repeats another run, G is a replica, H failed: none of them
+  // stands on the front.
+  std::vector<TradeoffRun> runs;
+  auto point = [&](const std::string& tag, double cost, double error) {
+    TradeoffRun r;
+    r.sweep = "dt";
+    r.tag = tag;
+    r.status = "ok";
+    r.wallSeconds = cost;
+    r.errors = {{"kappa", error}};
+    runs.push_back(r);
+    return &runs.back();
+  };
+  point("C", 3, 0.4);
+  point("A", 1, 0.5);
+  point("D", 4, 0.1);
+  point("B", 2, 0.3);
+  point("E", 0.5, 0);
+  point("F", 0.1, 0.01)->sameRunAs = "A";
+  point("G", 0.1, 0.01)->sweep = "replica";
+  point("H", 0.1, 0.01)->status = "failed: x";
+  const auto fronts = paretoFronts(runs);
+  std::vector<std::string> tags;
+  for (const TradeoffParetoPoint& p : fronts.at("kappa")) tags.push_back(p.tag);
+  EXPECT_EQ(tags, (std::vector<std::string>{"A", "B", "D"}));
+  EXPECT_DOUBLE_EQ(fronts.at("kappa")[1].wallSeconds, 2.0);
+  EXPECT_TRUE(fronts.at("saturation_stress").empty());
+}
