@@ -19,6 +19,11 @@ namespace silodem::render::detail {
 
 namespace {
 
+using studies::TradeoffParetoPoint;
+using studies::TradeoffQuantity;
+using studies::TradeoffResult;
+using studies::TradeoffRun;
+
 const char* kFigure = "tradeoff_pareto.png";
 
 // The sweeps studies/src/tradeoff.cpp runs, in the order of the legend. Their colours stay the
@@ -40,7 +45,7 @@ const SweepStyle kSweepStyles[] = {
     {"replica", "replicas", Rgb{150, 150, 150}, Marker::Cross},
 };
 
-bool drawable(const TradeoffRun& r) { return !r.failed() && !r.duplicate(); }
+bool drawable(const TradeoffRun& r) { return r.ok() && !r.duplicate(); }
 
 // Groups for the sweeps present (duplicates and failures aside), known sweeps first in their
 // order, then any other by first appearance.
@@ -75,9 +80,8 @@ std::vector<ParetoPanel> panelsFor(const TradeoffResult& t, const std::vector<st
     }
     auto front = t.pareto.find(q.key);
     if (front != t.pareto.end())
-      for (const ParetoFrontPoint& f : front->second) p.front.push_back({f.wallSeconds, f.error});
-    auto floor = t.noiseFloor.find(q.key);
-    if (floor != t.noiseFloor.end()) p.noiseFloor = floor->second;
+      for (const TradeoffParetoPoint& f : front->second) p.front.push_back({f.wallSeconds, f.error});
+    p.noiseFloor = studies::valueAt(t.noiseFloor.nudgedMax, q.key);
     panels.push_back(std::move(p));
   }
   return panels;
@@ -110,8 +114,8 @@ ReportTable runsTable(const TradeoffResult& t) {
     table.header.push_back((q.label.empty() ? q.key : q.label) + (q.errorIsValue() ? " (value, %)" : " (%)"));
   for (const TradeoffRun& r : t.runs) {
     if (r.duplicate()) continue;
-    std::vector<std::string> row{r.sweep, valueText(r), r.tag, r.status.empty() ? "?" : r.status,
-                                 fmt(r.wallSeconds), fmt(r.particleStepsPerSecond)};
+    std::vector<std::string> row{r.sweep, valueText(r), r.tag, r.status, fmt(r.wallSeconds),
+                                 fmt(r.particleStepsPerSecond)};
     for (const TradeoffQuantity& q : t.quantities) row.push_back(percent(r.error(q.key), r.uncertainty(q.key)));
     table.rows.push_back(std::move(row));
   }
@@ -138,32 +142,33 @@ std::string caption(const TradeoffResult& t, std::size_t failed, std::size_t dup
   return c;
 }
 
+// A fact of the machine or the base setting as its JSON form holds it: a number, a quantity
+// ({value, unit}) or a text.
+std::string factText(const json& v) {
+  if (v.is_number()) return fmt(v.get<double>(), 4);
+  if (v.is_string()) return v.get<std::string>();
+  if (!v.is_object() || !v.contains("value") || !v["value"].is_number()) return "n/a";
+  const std::string unit = v.value("unit", "");
+  return fmt(v["value"].get<double>(), 4) + (unit.empty() || unit == "1" ? "" : " " + unit);
+}
+
 void addFacts(Report& report, const fs::path& dir, const TradeoffResult& t) {
   report.facts.push_back({"folder", fs::absolute(dir).lexically_normal().string()});
   report.facts.push_back({"study", "tradeoff"});
   report.facts.push_back({"complete", t.complete ? "yes" : "no (partial result)"});
   report.facts.push_back({"schema version", std::to_string(t.schemaVersion)});
-  for (const auto* part : {&t.machine, &t.base}) {
-    if (!part->is_object()) continue;
-    const std::string prefix = part == &t.machine ? "machine " : "base ";
-    for (const auto& [k, v] : part->items()) {
-      const double x = number(v);
-      const std::string unit = text(member(v, "unit"));
-      if (std::isfinite(x))
-        report.facts.push_back({prefix + k, fmt(x, 4) + (unit.empty() || unit == "1" ? "" : " " + unit)});
-      else if (v.is_string())
-        report.facts.push_back({prefix + k, v.get<std::string>()});
-    }
-  }
+  for (const auto& [prefix, part] :
+       {std::pair<std::string, json>{"machine ", toJson(t.machine)}, {"base ", toJson(t.base)}})
+    for (const auto& [k, v] : part.items()) report.facts.push_back({prefix + k, factText(v)});
 }
 
 }  // namespace
 
 std::vector<fs::path> renderTradeoffStudy(const fs::path& dir, const json& result, const RenderStudyOptions& options) {
-  const TradeoffResult t = tradeoffResultFrom(result);
+  const TradeoffResult t = readTradeoffResult(result, dir / "result.json");
   Report report;
   report.title = "silodem tradeoff: accuracy against cost";
-  report.config = t.base;
+  report.config = toJson(t.base);
   auto note = [&](const std::string& what) {
     report.notes.push_back(what);
     if (options.log) options.log(what);
@@ -174,7 +179,7 @@ std::vector<fs::path> renderTradeoffStudy(const fs::path& dir, const json& resul
   for (const TradeoffRun& r : t.runs) {
     if (r.duplicate()) {
       ++duplicates;
-    } else if (r.failed()) {
+    } else if (!r.ok()) {
       ++failed;
       note("run " + (r.tag.empty() ? r.sweep : r.tag) + " not drawn: " + r.status);
     }

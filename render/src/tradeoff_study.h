@@ -13,7 +13,8 @@
 namespace silodem::render::detail {
 
 // `result` is <dir>/result.json, already read. Returns the files written; a figure that cannot be
-// drawn is logged and listed in the report, not fatal.
+// drawn is logged and listed in the report, not fatal. Throws RenderError, before writing
+// anything, for a result this build cannot read (another schema_version, a piece missing).
 std::vector<std::filesystem::path> renderTradeoffStudy(const std::filesystem::path& dir, const nlohmann::json& result,
                                                        const RenderStudyOptions& options);
 

@@ -11,6 +11,7 @@
 #include "silodem/render/image_check.h"
 #include "silodem/render/offscreen_context.h"
 #include "silodem/render/pareto_figure.h"
+#include "silodem/render/render_error.h"
 #include "silodem/render/study_renderer.h"
 #include "test_fixture.h"
 #include "tradeoff_fixture.h"
@@ -126,7 +127,7 @@ TEST(Study, TradeoffRendersParetoFigureAndReport) {
     EXPECT_NE(html.find("<li>" + r + "</li>"), std::string::npos) << r;
   }
   // One row per run that ran or failed, none for the two that repeat the base run.
-  const std::size_t runs = tradeoff_fixture::result()["runs"].size();
+  const std::size_t runs = tradeoff_fixture::result().runs.size();
   EXPECT_EQ(count(html, "<tr><td>"), runs - 2);
   EXPECT_EQ(html.find("dt_0.0001"), std::string::npos);
   EXPECT_NE(html.find("numerical failure: overlap 0.12 d"), std::string::npos);
@@ -135,17 +136,15 @@ TEST(Study, TradeoffRendersParetoFigureAndReport) {
   EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& s) { return s.find("size_200") != std::string::npos; }));
 }
 
-TEST(Study, TradeoffWithNullsAndMissingPiecesStillRenders) {
+TEST(Study, TradeoffWithNullsStillRenders) {
   TempDir dir("tradeoff-odd");
-  nlohmann::json r = tradeoff_fixture::result();
-  r.erase("quantities");  // taken from the runs' error keys
-  r.erase("pareto");
-  r.erase("recommendations");
-  r["noise_floor"] = nullptr;
-  for (auto& run : r["runs"])
-    if (run.contains("errors") && run["errors"].is_object()) run["errors"]["kappa"] = nullptr;
-  r["runs"][1]["wall_seconds"] = nullptr;
-  r["runs"].push_back("not a run");
+  silodem::studies::TradeoffResult r = tradeoff_fixture::result();
+  r.pareto.clear();
+  r.recommendations.clear();
+  r.noiseFloor = {};
+  for (auto& run : r.runs)
+    if (!run.errors.empty()) run.errors["kappa"] = silodem::studies::kNoValue;  // null in the file
+  r.runs[1].wallSeconds = silodem::studies::kNoValue;
   tradeoff_fixture::write(dir.path(), r);
   std::vector<fs::path> files;
   ASSERT_NO_THROW(files = renderStudy(dir.path()));
@@ -153,9 +152,11 @@ TEST(Study, TradeoffWithNullsAndMissingPiecesStillRenders) {
   EXPECT_FALSE(inspectPng(files[0]).uniform);
   EXPECT_NE(slurp(files[1]).find("(the result makes none)"), std::string::npos);
 
-  // Nothing but the study's name: a report that says so, no crash.
+  // No runs and no quantities: a report that says so, no crash.
   TempDir bare("tradeoff-bare");
-  std::ofstream(bare.path() / "result.json") << R"({"study": "tradeoff", "runs": null})";
+  r.runs.clear();
+  r.quantities.clear();
+  tradeoff_fixture::write(bare.path(), r);
   std::vector<std::string> log;
   RenderStudyOptions opt;
   opt.log = [&](const std::string& s) { log.push_back(s); };
@@ -163,4 +164,45 @@ TEST(Study, TradeoffWithNullsAndMissingPiecesStillRenders) {
   ASSERT_EQ(files.size(), 1u);
   EXPECT_EQ(files[0].filename(), "report.html");
   EXPECT_FALSE(log.empty());
+}
+
+namespace {
+
+// The message of the RenderError that rendering `result` in a fresh folder throws; nothing
+// may be written first.
+std::string refusal(const nlohmann::json& result, std::string* file = nullptr) {
+  TempDir dir("tradeoff-refused");
+  tradeoff_fixture::write(dir.path(), result);
+  if (file) *file = (dir.path() / "result.json").string();
+  try {
+    renderStudy(dir.path());
+  } catch (const RenderError& e) {
+    EXPECT_FALSE(fs::exists(dir.path() / "report.html"));
+    EXPECT_FALSE(fs::exists(dir.path() / "figures"));
+    return e.what();
+  }
+  ADD_FAILURE() << "rendered";
+  return "";
+}
+
+}  // namespace
+
+TEST(Study, TradeoffOfAnotherSchemaVersionIsRefused) {
+  nlohmann::json r = toJson(tradeoff_fixture::result());
+  r["schema_version"] = 1;
+  std::string file;
+  const std::string why = refusal(r, &file);
+  EXPECT_EQ(why.rfind(file + ": ", 0), 0u) << why;
+  EXPECT_NE(why.find("schema_version 1 is not the version 2 this build reads"), std::string::npos) << why;
+}
+
+TEST(Study, TradeoffWithAPieceMissingIsRefusedNamingIt) {
+  nlohmann::json r = toJson(tradeoff_fixture::result());
+  r["runs"][2].erase("errors");
+  std::string file;
+  const std::string why = refusal(r, &file);
+  EXPECT_EQ(why.rfind(file + ": runs[2]: ", 0), 0u) << why;
+  EXPECT_NE(why.find("'errors'"), std::string::npos) << why;
+  // Nothing but the study's name.
+  EXPECT_NE(refusal({{"study", "tradeoff"}, {"runs", nullptr}}).find("it has no schema_version"), std::string::npos);
 }
