@@ -13,6 +13,7 @@
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/json_units.h"
 #include "silodem/studies/results/study_result.h"
+#include "silodem/studies/results/tradeoff_result.h"
 #include "silodem/studies/strict_json.h"
 
 namespace silodem::app {
@@ -102,7 +103,15 @@ void checkRenderInput(const std::string& dirName) {
   if (!r.is_object()) refuse(file, std::string("holds a JSON ") + r.type_name() + ", not a silodem result object");
   const std::string study = field(r, "study", json::value_t::string, file).get<std::string>();
   field(r, "config", json::value_t::object, file);
-  if (study == "tradeoff") return;  // a grid of runs with no snapshots (tradeoff.h)
+  if (study == "tradeoff") {
+    // A grid of runs with no snapshots (tradeoff.h): its shape is all there is to check.
+    try {
+      studies::tradeoffResultFromJson(r);
+    } catch (const studies::ResultFormatError& e) {
+      refuse(file, std::string("not a silodem result this build reads: ") + e.what());
+    }
+    return;
+  }
   studies::StudyResult result;
   try {
     result = studies::studyResultFromJson(r);
