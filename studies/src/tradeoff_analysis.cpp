@@ -5,6 +5,8 @@
 #include <limits>
 #include <utility>
 
+#include "silodem/studies/results/replica_stats.h"
+
 namespace silodem::studies {
 
 namespace {
@@ -48,20 +50,12 @@ void summariseReplicas(TradeoffRun& run) {
   run.particleStepsPerSecond = steps / std::max(secs, 1e-9);
   run.relaxedToThreshold = reps[0].relaxedToThreshold;
   for (const auto& [key, first] : reps[0].results) {
-    double sum = 0, sum2 = 0;
-    int n = 0;
-    for (const TradeoffReplica& r : reps) {
-      const double v = valueAt(r.results, key);
-      if (!std::isfinite(v)) continue;
-      sum += v;
-      sum2 += v * v;
-      ++n;
-    }
-    const double mean = n == static_cast<int>(reps.size()) ? sum / n : kNoValue;
-    run.results[key] = finiteOrNoValue(mean);
-    run.resultsSem[key] = finiteOrNoValue(n > 1 && std::isfinite(mean)
-                                          ? std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) / n)
-                                          : kNoValue);
+    std::vector<double> values;
+    for (const TradeoffReplica& r : reps) values.push_back(valueAt(r.results, key));
+    const ReplicaStat stat = replicaStat(values);
+    const bool every = stat.count == static_cast<int>(reps.size());
+    run.results[key] = every ? finiteOrNoValue(stat.mean) : kNoValue;
+    run.resultsSem[key] = every ? finiteOrNoValue(stat.sem) : kNoValue;
   }
 }
 
@@ -76,10 +70,7 @@ double pairedSem(const TradeoffRun& a, const TradeoffRun& b, const TradeoffQuant
     if (!std::isfinite(x) || !std::isfinite(y)) return kNoValue;
     d.push_back(normalised(a, q, bySize, x) - normalised(b, q, bySize, y));
   }
-  double mean = 0, var = 0;
-  for (double x : d) mean += x / d.size();
-  for (double x : d) var += (x - mean) * (x - mean) / (d.size() - 1);
-  return std::sqrt(var / d.size());
+  return replicaStat(d).sem;
 }
 
 void fillErrors(std::vector<TradeoffRun>& runs) {
