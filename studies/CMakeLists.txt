@@ -9,6 +9,8 @@ add_library(silodem_results STATIC
   src/results/snapshot_result.cpp
   src/results/stress_laws.cpp
   src/results/study_result.cpp
+  src/results/tradeoff_quantities.cpp
+  src/results/tradeoff_result.cpp
   src/results/wall_run_result.cpp
 )
 target_include_directories(silodem_results PUBLIC include)
@@ -28,6 +30,11 @@ add_library(silodem_studies
   src/study.cpp
   src/scene_checks.cpp
   src/tradeoff.cpp
+  src/tradeoff_analysis.cpp
+  src/tradeoff_probes.cpp
+  src/tradeoff_recommendations.cpp
+  src/tradeoff_runner.cpp
+  src/tradeoff_sweeps.cpp
   src/strict_json.cpp
   src/config_bounds.cpp
   src/config_io.cpp
