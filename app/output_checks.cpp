@@ -7,6 +7,8 @@
 #include <system_error>
 
 #include <nlohmann/json.hpp>
+
+#include "silodem/studies/strict_json.h"
 #include <unistd.h>
 
 #include "silodem/studies/checkpoint.h"
@@ -20,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string quoted(const std::string& s) {
-  return nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return studies::jsonText(s);
 }
 
 // The nearest folder that exists at or above p (made absolute), or "" with `why` set when a

@@ -34,13 +34,13 @@ constexpr uintmax_t kMaxConfigBytes = 16u << 20;
 
 // Long values (a whole object under a misspelt key) would drown the message.
 std::string valueText(const json& v) {
-  std::string s = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string s = jsonText(v);
   return s.size() <= 120 ? s : s.substr(0, 117) + "...";
 }
 
 // A name from outside as JSON text: quoted, with bytes that are not UTF-8 replaced.
 std::string asJsonString(const std::string& s) {
-  return json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return jsonText(s);
 }
 
 std::string join(std::vector<std::string> names) {

@@ -7,6 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "silodem/studies/results/number_text.h"
+#include "silodem/studies/strict_json.h"
+
 namespace silodem::studies::detail {
 
 // A checked number: JSON text as the user would have typed it ("1", not dump()'s "1.0").
@@ -15,18 +18,10 @@ inline std::string valueText(double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
   if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  return nlohmann::json(v).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return jsonText(v);
 }
 
-inline std::string num(double v) {
-  if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15) {
-    return std::to_string(static_cast<long long>(v));
-  }
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+inline std::string num(double v) { return formatNumber(v, 6); }
 
 // A computed limit, shown to 3 significant digits and rounded inwards (down for an upper
 // limit, up for a lower one), so that the number printed in the message is itself accepted

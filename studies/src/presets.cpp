@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/strict_json.h"
 
 namespace silodem::studies {
 
@@ -23,7 +24,7 @@ struct PresetRow {
 };
 
 const PresetRow kPresets[] = {
-    {"quick", "N = 3000 in R = 5 d; up: 0.1 and 0.05 d/tau over 2 d, down: -0.05 d/tau over 0.5 d; about ten minutes on 2 cores",
+    {"quick", "N = 3000 in R = 5 d, 2 replicas; up: 0.1 and 0.05 d/tau over 2 d, down: -0.05 d/tau over 0.5 d; about ten minutes on 2 cores",
      "N = 800 in R = 4 d, wall up 0.5 d at 0.1 d/tau; dt, k_n, skin, settling, N, v_s grids, 3 replicas each; about half an hour on 2 cores",
      [](StudyConfig& c) {
        c.packing.n = 3000;
@@ -33,6 +34,9 @@ const PresetRow kPresets[] = {
        // quick relaxations stop at 1e-7 mgd per grain (the packing still starts at 1e-8).
        c.sweep.relax_threshold = 1e-7;
        c.sweep.relax_max_time = 30;
+       // Two packings, so that every headline number has a standard error (the scatter between
+       // packings is 5 to 10 %); the tradeoff has replicas of its own (tradeoff.replicas).
+       if (c.study != "tradeoff") c.packing.replicas = 2;
      },
      [](SweepConfig& s) {
        s.speeds = {0.1, 0.05};
@@ -173,12 +177,12 @@ StudyConfig presetConfig(const std::string& study, const std::string& preset) {
   const auto* s = std::find_if(std::begin(kStudies), std::end(kStudies),
                                [&](const StudyRow& r) { return study == r.name; });
   if (s == std::end(kStudies))
-    throw ConfigError("study", nlohmann::json(study).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), namesOf(kStudies),
+    throw ConfigError("study", jsonText(study), namesOf(kStudies),
                       "unknown study");
   const auto* p = std::find_if(std::begin(kPresets), std::end(kPresets),
                                [&](const PresetRow& r) { return preset == r.name; });
   if (p == std::end(kPresets))
-    throw ConfigError("preset", nlohmann::json(preset).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), namesOf(kPresets),
+    throw ConfigError("preset", jsonText(preset), namesOf(kPresets),
                       "unknown preset of " + study);
 
   StudyConfig c;

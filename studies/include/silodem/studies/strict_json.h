@@ -24,4 +24,10 @@ struct JsonStructureError : std::runtime_error {
 // Throws JsonStructureError as above, nlohmann::json::parse_error for text that is not JSON.
 nlohmann::json parseStrictJson(const std::string& text);
 
+// A value as one line of JSON text for a message: strings quoted, bytes that are not UTF-8
+// replaced (dump() would throw on them). The one way messages quote what came from outside.
+inline std::string jsonText(const nlohmann::json& v) {
+  return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 }  // namespace silodem::studies
