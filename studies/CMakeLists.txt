@@ -5,6 +5,7 @@ add_library(silodem_results STATIC
   src/json_units.cpp
   src/results/comparison.cpp
   src/results/number_text.cpp
+  src/results/paper_comparison.cpp
   src/results/replica_stats.cpp
   src/results/snapshot_result.cpp
   src/results/stress_laws.cpp

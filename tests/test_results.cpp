@@ -6,6 +6,8 @@
 
 #include "silodem/studies/json_units.h"
 #include "silodem/studies/results/comparison.h"
+#include "silodem/studies/results/number_text.h"
+#include "silodem/studies/results/paper_comparison.h"
 #include "silodem/studies/results/replica_stats.h"
 #include "silodem/studies/results/study_result.h"
 
@@ -255,4 +257,53 @@ TEST(Results, ComparisonJudgesEachDifferenceByItsCombinedStandardError) {
   std::vector<StudyResult> other = rs;
   other[1].speeds[0].wallVelocity = 0.01;
   EXPECT_EQ(compareResults({"A", "B"}, other).unmatched, (std::vector<std::string>{"v_s=+0.1"}));
+}
+
+TEST(Results, StudentTNeedsMoreStandardErrorsFromFewReplicas) {
+  EXPECT_NEAR(studentT95(1), 12.706, 1e-3);
+  EXPECT_NEAR(studentT95(4), 2.776, 1e-3);
+  EXPECT_NEAR(studentT95(1000), 1.96, 1e-3);
+  EXPECT_TRUE(std::isnan(studentT95(0)));
+}
+
+TEST(Results, PaperVerdictsFollowTheReplicas) {
+  auto speed = [](double v, std::vector<double> finalSat, std::vector<double> minAt) {
+    std::vector<RunSummary> runs(finalSat.size());
+    for (size_t k = 0; k < runs.size(); ++k) {
+      runs[k].label = "v_s=+" + formatNumber(v);
+      runs[k].wallVelocity = v;
+      runs[k].moveDistance = 2;
+      runs[k].finalSaturationStress = finalSat[k];
+      runs[k].minSaturationWallDistance = minAt[k];
+      runs[k].heightChangePercent = 3.6 + 0.1 * k;
+    }
+    return summarizeSpeed(runs);
+  };
+  StudyResult r;
+  r.study = "upward-sweep";
+  r.replicas = 3;
+  r.config = {{"measure", {{"series_interval", 1.0}}}};
+  // Faster wall, larger final stress in every replica (paired differences 1.0, 1.2, 0.8): 10
+  // standard errors, beyond Student's 4.3 for three replicas.
+  r.speeds = {speed(0.1, {12.0, 12.5, 11.8}, {0.3, 0.4, 0.3}), speed(0.01, {11.0, 11.3, 11.0}, {0.9, 1.0, 1.1})};
+  const PaperComparison c = compareWithPaper(r, 3000, 5);
+  auto row = [&](const std::string& start) {
+    for (const PaperRow& p : c.rows)
+      if (p.claim.rfind(start, 0) == 0) return p;
+    ADD_FAILURE() << "no row " << start;
+    return PaperRow{};
+  };
+  EXPECT_EQ(row("final saturation stress").verdict, "agrees") << row("final saturation stress").reason;
+  EXPECT_EQ(row("wall distance of the saturation-stress minimum, v_s=+0.1").verdict, "agrees");
+  EXPECT_EQ(row("wall distance of the saturation-stress minimum, v_s=+0.01").verdict, "differs");
+  EXPECT_EQ(row("pile height after relaxation, v_s=+0.1").verdict, "agrees");
+  EXPECT_EQ(row("minimum saturation stress, v_s=+0.1").verdict, "not comparable");  // R = 5 d, not 10 d
+  // Two replicas whose differences disagree in sign cannot tell.
+  r.replicas = 2;
+  r.speeds = {speed(0.1, {12.0, 11.0}, {0.3, 0.3}), speed(0.01, {11.5, 11.5}, {0.3, 0.3})};
+  EXPECT_EQ([&] {
+    for (const PaperRow& p : compareWithPaper(r, 3000, 5).rows)
+      if (p.claim.rfind("final saturation stress", 0) == 0) return p.verdict;
+    return std::string();
+  }(), "not comparable");
 }

@@ -80,6 +80,11 @@ void StudyFigures::writeTheReport() {
     }
     r.tables.push_back(t);
   }
+  if (!result_.paper.rows.empty()) {
+    ReportTable t{"Against the paper (" + result_.paper.scale + ")", {"claim", "the paper", "ours", "verdict", "why"}, {}};
+    for (const studies::PaperRow& p : result_.paper.rows) t.rows.push_back({p.claim, p.paper, p.ours, p.verdict, p.reason});
+    r.tables.push_back(t);
+  }
   const fs::path html = dir_ / "report.html";
   try {
     writeReport(r, html);

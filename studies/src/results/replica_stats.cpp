@@ -29,6 +29,15 @@ ReplicaStat replicaStat(const std::vector<double>& values) {
   return s;
 }
 
+double studentT95(int dof) {
+  static const double kT[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                              2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                              2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof < 1) return kNoValue;
+  if (dof <= 30) return kT[dof - 1];
+  return dof <= 60 ? 2.000 : dof <= 120 ? 1.980 : 1.960;
+}
+
 json toJson(const ReplicaStat& s, const std::string& unit) {
   return {{"mean", quantity(s.mean, unit)},
           {"sem", quantity(s.sem, unit)},

@@ -1,6 +1,7 @@
 #include "silodem/studies/results/study_result.h"
 
 #include "silodem/studies/json_units.h"
+#include "silodem/studies/results/paper_comparison.h"
 
 namespace silodem::studies {
 
@@ -162,7 +163,30 @@ void summarize(StudyResult& r) {
     r.speeds.push_back(summarizeSpeed(perReplica));
     r.bands.push_back(seriesBand(series));
   }
+  const nlohmann::json packing = r.config.value("packing", nlohmann::json::object());
+  r.paper = compareWithPaper(r, packing.value("n", 0), packing.value("radius", 0.0));
 }
+
+namespace {
+
+json toJson(const PaperComparison& c) {
+  json rows = json::array();
+  for (const PaperRow& r : c.rows)
+    rows.push_back({{"claim", r.claim}, {"paper", r.paper}, {"ours", r.ours}, {"verdict", r.verdict}, {"reason", r.reason}});
+  return {{"scale", c.scale}, {"rows", rows}};
+}
+
+PaperComparison paperFromJson(const json& j) {
+  PaperComparison c;
+  c.scale = readMember<std::string>(j, "scale");
+  for (const json& r : j.at("rows"))
+    c.rows.push_back({readMember<std::string>(r, "claim"), readMember<std::string>(r, "paper"),
+                      readMember<std::string>(r, "ours"), readMember<std::string>(r, "verdict"),
+                      readMember<std::string>(r, "reason")});
+  return c;
+}
+
+}  // namespace
 
 json toJson(const StudyResult& r) {
   json j;
@@ -194,6 +218,7 @@ json toJson(const StudyResult& r) {
   for (const SpeedSummary& s : r.speeds) sum["speeds"].push_back(toJson(s));
   sum["series"] = json::array();
   for (const SeriesBand& b : r.bands) sum["series"].push_back(toJson(b));
+  sum["paper"] = toJson(r.paper);
   return j;
 }
 
@@ -257,6 +282,7 @@ StudyResult readStudyResult(const json& j) {
     const json& bands = arrayMember(sum, "series");
     for (size_t k = 0; k < bands.size(); ++k)
       r.bands.push_back(readingPart("series[" + std::to_string(k) + "]", [&] { return seriesBandFromJson(bands[k]); }));
+    r.paper = readingPart("paper", [&] { return paperFromJson(sum.at("paper")); });
     return 0;
   });
   if (r.summaries.size() != r.runs.size()) throw ResultFormatError("summary.runs and runs differ in length");

@@ -22,6 +22,12 @@ struct ReplicaStat {
 };
 ReplicaStat replicaStat(const std::vector<double>& values);
 
+// The two-sided 95 % point of Student's t with `dof` degrees of freedom (12.7 for 1, 4.30 for
+// 2, ... 1.96 for many): how many standard errors a mean of few replicas must lie from a value
+// to differ from it. A standard error from K replicas has K - 1 degrees of freedom, so with
+// K = 2 a difference needs 12.7 of them.
+double studentT95(int dof);
+
 // {"mean": {"value", "unit"}, "sem": {...}, "count": n, "values": {"values", "unit"}}.
 nlohmann::json toJson(const ReplicaStat& s, const std::string& unit);
 ReplicaStat replicaStatFromJson(const nlohmann::json& j);

@@ -61,6 +61,15 @@ struct InitialField {
 };
 const std::vector<InitialField>& initialFields();
 
+// The paper's claims beside ours (paper_comparison.h): one row a claim.
+struct PaperRow {
+  std::string claim, paper, ours, verdict, reason;
+};
+struct PaperComparison {
+  std::string scale;  // "N = 3000, R = 5 d, 2 replicas (the paper: N = 50000, R = 10 d, one packing)"
+  std::vector<PaperRow> rows;
+};
+
 struct StudyResult {
   int schemaVersion = kResultSchemaVersion;
   std::string study, preset;
@@ -76,11 +85,12 @@ struct StudyResult {
   InitialSummary initial;
   std::vector<SpeedSummary> speeds;      // one per wall speed
   std::vector<SeriesBand> bands;         // one per wall speed
+  PaperComparison paper;
   // The runs of `replica` (pointers into runs), in speed order.
   std::vector<const WallRunResult*> runsOf(int replica) const;
 };
 
-// Fills initial, speeds and bands from the packings and runs. Speeds are matched by their
+// Fills initial, speeds, bands and the comparison with the paper from the packings and runs. Speeds are matched by their
 // position within each replica; a replica whose runs are not all done is left out.
 void summarize(StudyResult& r);
 
