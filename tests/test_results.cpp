@@ -307,3 +307,35 @@ TEST(Results, PaperVerdictsFollowTheReplicas) {
     return std::string();
   }(), "not comparable");
 }
+
+// Replicas that agree more closely than their fits' own errors are judged by those errors.
+TEST(Results, PaperKappaVerdictFallsBackOnTheFitsErrors) {
+  StudyResult r;
+  r.study = "upward-sweep";
+  r.replicas = 2;
+  for (int rep = 0; rep < 2; ++rep)
+    for (double v : {0.1, 0.05}) {
+      WallRunResult run;
+      run.label = "v_s=+" + formatNumber(v);
+      run.wallVelocity = v;
+      run.moveDistance = 2;
+      run.snapshots = {snapshot("start", 14), snapshot("stop", 11), snapshot("relaxed", 12)};
+      FitResult& j = run.snapshots.back().janssen;
+      j.kappa = (v == 0.1 ? 0.433 : 0.480) + 1e-4 * rep;  // the replicas agree to 1e-4
+      j.kappaErr = 0.008;
+      r.runs.push_back(run);
+      r.runReplica.push_back(rep);
+      r.summaries.push_back(runSummary(run));
+    }
+  r.packings.resize(2);
+  summarize(r);
+  for (const PaperRow& p : r.paper.rows)
+    if (p.claim.rfind("kappa after relaxation", 0) == 0) {
+      // 0.047 against sqrt(2 * 0.008^2 / 2) = 0.008: 5.87 fit errors, beyond 1.96.
+      EXPECT_EQ(p.verdict, "agrees") << p.reason;
+      EXPECT_NE(p.reason.find("fits' own errors"), std::string::npos) << p.reason;
+      EXPECT_NE(p.reason.find("5.87"), std::string::npos) << p.reason;
+      return;
+    }
+  FAIL() << "no kappa row";
+}

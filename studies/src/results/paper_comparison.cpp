@@ -52,6 +52,26 @@ void verdictBySign(PaperRow& row, const ReplicaStat& d, bool expectPositive, con
   }
 }
 
+// The standard error of the mean difference of two speeds' Janssen kappa from the fits' own
+// errors: sqrt(<e_a^2> + <e_b^2>) / sqrt(K) over the replicas whose relaxed fits are ok.
+double pairedFitError(const StudyResult& r, double va, double vb) {
+  double sum = 0;
+  int k = 0;
+  for (int rep = 0; rep < r.replicas; ++rep) {
+    double ea = NAN, eb = NAN;
+    for (const WallRunResult* run : r.runsOf(rep)) {
+      if (run->snapshots.empty() || !run->snapshots.back().janssen.ok) continue;
+      if (run->wallVelocity == va) ea = run->snapshots.back().janssen.kappaErr;
+      if (run->wallVelocity == vb) eb = run->snapshots.back().janssen.kappaErr;
+    }
+    if (std::isfinite(ea) && std::isfinite(eb)) {
+      sum += ea * ea + eb * eb;
+      ++k;
+    }
+  }
+  return k ? std::sqrt(sum / k / k) : kNoValue;
+}
+
 const SpeedSummary* fastest(const std::vector<const SpeedSummary*>& s) {
   return s.empty() ? nullptr : *std::max_element(s.begin(), s.end(), [](auto* a, auto* b) {
     return std::fabs(a->wallVelocity) < std::fabs(b->wallVelocity);
@@ -127,10 +147,23 @@ PaperComparison compareWithPaper(const StudyResult& r, int n, double radius) {
     c.rows.push_back(sat);
     PaperRow kappa{"kappa after relaxation, " + pair, "kappa falls as v_s grows (0.44 at 0.1 d/tau over 100 d)", "", "",
                    ""};
-    const ReplicaStat dk = paired((*f)[&RunSummary::finalKappa], (*sl)[&RunSummary::finalKappa]);
-    kappa.ours = "difference " + withError(dk, "") + " (per packing); " + f->label + ": " +
+    ReplicaStat dk = paired((*f)[&RunSummary::finalKappa], (*sl)[&RunSummary::finalKappa]);
+    // Each fit has an error of its own (kappa_err of the relaxed snapshot). Where the replicas
+    // agree more closely than those errors allow, the spread understates the uncertainty:
+    // the difference is then judged by the fits' errors, which rest on many profile points.
+    const double fitError = pairedFitError(r, f->wallVelocity, sl->wallVelocity);
+    const bool byFits = std::isfinite(fitError) && !(dk.sem >= fitError);
+    kappa.ours = "difference " + withError(dk.mean, byFits ? fitError : dk.sem, "") + " (per packing" +
+                 (byFits ? "; the fits' own error" : "") + "); " + f->label + ": " +
                  withError((*f)[&RunSummary::finalKappa], "");
-    verdictBySign(kappa, dk, false, "the difference");
+    if (byFits) {
+      const double z = -dk.mean / fitError;
+      kappa.verdict = z > 1.96 ? "agrees" : z < -1.96 ? "differs" : "not comparable";
+      kappa.reason = "the replicas agree more closely than the fits' own errors, so the difference is judged by those: " +
+                     formatNumber(std::fabs(dk.mean / fitError), 3) + " of them from zero (95 %: 1.96)";
+    } else {
+      verdictBySign(kappa, dk, false, "the difference");
+    }
     c.rows.push_back(kappa);
   }
   for (const SpeedSummary* s : up) {
