@@ -246,10 +246,18 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
       const StudyConfig kCfg = replicaConfig(cfg, k);
       const nlohmann::json kJson = toJson(kCfg);
       const bool resumedHere = k == replica;  // the replica a pour/move/relax checkpoint belongs to
+      // Progress lines name the replica when there are several.
+      RunControl control = opt.control;
+      if (replicas > 1 && control.progress)
+        control.progress = [&opt, k, replicas](const Progress& p) {
+          Progress q = p;
+          q.phase = "r" + std::to_string(k + 1) + "/" + std::to_string(replicas) + " " + p.phase;
+          opt.control.progress(q);
+        };
       std::optional<PourInfo> pourInfo;
       setStudy();
       const std::string path =
-          ensurePacking(kCfg, kJson, cache, opt.control, &pourInfo, cp.get(), resumedHere ? pourResume : nullptr);
+          ensurePacking(kCfg, kJson, cache, control, &pourInfo, cp.get(), resumedHere ? pourResume : nullptr);
       nlohmann::json header;
       const EngineState packing = loadStateFile(path, header);
       if (stage == "packing") {
@@ -274,7 +282,7 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
       const size_t resumedRun = nextRun;
       for (size_t j = nextRun; j < speeds; ++j) {
         setStudy();
-        WallRunOutcome r = runWall(kCfg, packing, cfg.sweep.speeds[j], opt.outDir, runTag(k, j), opt.control, cp.get(),
+        WallRunOutcome r = runWall(kCfg, packing, cfg.sweep.speeds[j], opt.outDir, runTag(k, j), control, cp.get(),
                                    resumedHere && j == resumedRun ? runResume : nullptr);
         particleSteps += r.particleSteps;
         result.runs.push_back(std::move(r.run));
