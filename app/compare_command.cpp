@@ -51,9 +51,7 @@ studies::StudyResult readFinished(const std::string& dir) {
 
 std::string cell(const studies::ReplicaStat& s) {
   if (s.count == 0) return "n/a";
-  std::string t = studies::formatNumber(s.mean, 4);
-  if (std::isfinite(s.sem)) t += " +- " + studies::formatNumber(s.sem, 2);
-  return t;
+  return studies::formatWithError(s.mean, s.sem);
 }
 
 void printTable(const studies::Comparison& c) {

@@ -339,3 +339,14 @@ TEST(Results, PaperKappaVerdictFallsBackOnTheFitsErrors) {
     }
   FAIL() << "no kappa row";
 }
+
+TEST(Results, AValueIsWrittenToTheDigitsOfItsError) {
+  EXPECT_EQ(formatWithError(18.350424, 0.1014546), "18.35 +- 0.10");
+  EXPECT_EQ(formatWithError(0.60183046, 4.14e-5), "0.601830 +- 0.000041");
+  EXPECT_EQ(formatWithError(470.052, 37.818), "470 +- 38");
+  EXPECT_EQ(formatWithError(30177.3, 7385.9, " \u00b1 "), "30200 \u00b1 7400");
+  EXPECT_EQ(formatWithError(0.4329, NAN), "0.4329");
+  EXPECT_EQ(formatDuration(42.4), "42 s");
+  EXPECT_EQ(formatDuration(321), "5 min 21 s");
+  EXPECT_EQ(formatDuration(7650), "2 h 07 min");
+}

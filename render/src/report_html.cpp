@@ -48,6 +48,10 @@ void writeReport(const Report& r, const std::filesystem::path& html) {
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
     << escapeHtml(r.title) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
   o << "<h1>" << escapeHtml(r.title) << "</h1>\n";
+  if (!r.summary.empty()) {
+    o << "<h2>Summary</h2>\n";
+    for (const std::string& p : r.summary) o << "<p>" << escapeHtml(p) << "</p>\n";
+  }
   if (!r.facts.empty()) {
     o << "<table class=\"facts\">\n";
     for (const auto& [k, v] : r.facts)

@@ -31,6 +31,7 @@ struct ReportList {
 struct Report {
   std::string title;
   std::vector<std::pair<std::string, std::string>> facts;  // study, preset, commit, ...
+  std::vector<std::string> summary;  // sentences, shown first under "Summary"
   std::vector<ReportList> lists;
   std::vector<ReportTable> tables;
   std::vector<ReportFigure> figures;

@@ -7,11 +7,12 @@
 #include <functional>
 
 #include "number_text.h"
+#include "silodem/studies/results/number_text.h"
 
 namespace silodem::render::detail {
 
 std::string meanText(double mean, double sem) {
-  return std::isfinite(sem) ? fmt(mean, 4) + " \u00b1 " + fmt(sem, 2) : fmt(mean, 4);
+  return std::isfinite(mean) ? studies::formatWithError(mean, sem, " \u00b1 ") : "n/a";
 }
 
 std::string signedFmt(double v) { return (std::isfinite(v) && v > 0 ? "+" : "") + fmt(v); }

@@ -165,6 +165,7 @@ class StudyFigures {
   // ---- report ----
 
   static std::string meanText(const studies::ReplicaStat& s);
+  std::vector<std::string> summarySentences() const;
   static std::vector<std::vector<std::string>> initialRows(const studies::InitialSummary& s);
 
   void writeTheReport();

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "number_text.h"
+#include "silodem/studies/results/number_text.h"
 
 #include <tuple>
 
@@ -15,6 +16,43 @@ namespace silodem::render::detail {
 // "0.412 +- 0.009" with a standard error, the mean alone without one.
 std::string StudyFigures::meanText(const studies::ReplicaStat& s) {
   return detail::meanText(s.mean, s.sem);
+}
+
+// The headline numbers in sentences, filled from the result.
+std::vector<std::string> StudyFigures::summarySentences() const {
+  std::vector<std::string> out;
+  const std::string unitS = " mg/d^2";
+  const std::string replicas = result_.replicas > 1 ? " (means over " + std::to_string(result_.replicas) +
+                                                          " packings \u00b1 one standard error)"
+                                                    : " (one packing)";
+  if (!result_.packings.empty()) {
+    const studies::InitialSummary& i = result_.initial;
+    int vc = 0;
+    for (const std::string& b : i.bestFit) vc += b == "vanel-clement";
+    out.push_back("The poured packing" + replicas + " is " + meanText(i.height) + " d high, with a saturation stress of " +
+                  meanText(i.saturationStress) + unitS + " and an apparent mass of " + meanText(i.apparentMass) +
+                  "; its profile is best described by Vanel-Clement in " + std::to_string(vc) + " of " +
+                  std::to_string(i.bestFit.size()) + " packings (kappa = " + meanText(i.vanelClementKappa) + ").");
+  }
+  for (const studies::SpeedSummary& s : result_.speeds) {
+    const bool up = s.wallVelocity > 0;
+    std::string t = "Moving the wall " + std::string(up ? "up" : "down") + " at " + fmt(std::fabs(s.wallVelocity)) +
+                    " d/tau over " + fmt(std::fabs(s.moveDistance)) + " d ";
+    if (up)
+      t += "lowered the saturation stress from " + meanText(s[&RunSummary::initialSaturationStress]) + " to " +
+           meanText(s[&RunSummary::minSaturationStress]) + unitS + " within " +
+           meanText(s[&RunSummary::minSaturationWallDistance]) + " d of travel; after relaxing it is " +
+           meanText(s[&RunSummary::finalSaturationStress]) + unitS;
+    else
+      t += "raised the apparent mass from " + meanText(s[&RunSummary::initialApparentMass]) + " to " +
+           meanText(s[&RunSummary::finalApparentMass]) + " after relaxing, with a saturation stress of " +
+           meanText(s[&RunSummary::finalSaturationStress]) + unitS;
+    const studies::ReplicaStat& kappa = s[&RunSummary::finalKappa];
+    t += kappa.count > 0 ? ", and the relaxed profile fits Janssen with kappa = " + meanText(kappa) + "."
+                         : "; the Janssen fit of the relaxed profile failed.";
+    out.push_back(t);
+  }
+  return out;
 }
 
 std::vector<std::vector<std::string>> StudyFigures::initialRows(const studies::InitialSummary& s) {
@@ -42,7 +80,8 @@ void StudyFigures::writeTheReport() {
   r.title = "silodem " + (result_.study.empty() ? std::string("study") : result_.study) +
             (result_.preset.empty() ? "" : " (" + result_.preset + ")");
   r.config = result_.config;
-  r.facts.push_back({"folder", fs::absolute(dir_).lexically_normal().string()});
+  // The folder's own name only: a page that is shared must not carry the machine's paths.
+  r.facts.push_back({"folder", fs::absolute(dir_).lexically_normal().filename().string()});
   r.facts.push_back({"study", result_.study});
   r.facts.push_back({"preset", result_.preset});
   r.facts.push_back({"schema version", std::to_string(result_.schemaVersion)});
@@ -54,9 +93,11 @@ void StudyFigures::writeTheReport() {
   r.facts.push_back({"start_time", p.startTime});
   if (!p.endTime.empty()) {
     r.facts.push_back({"end_time", p.endTime});
-    r.facts.push_back({"wall_seconds", fmt(p.wallSeconds, 4)});
-    r.facts.push_back({"particle_steps_per_second", fmt(p.particleStepsPerSecond, 4)});
+    r.facts.push_back({"wall time", studies::formatDuration(p.wallSeconds) +
+                                        (p.resumes > 0 ? " over " + std::to_string(p.resumes + 1) + " sessions" : "")});
+    r.facts.push_back({"speed", fmt(p.particleStepsPerSecond, 3) + " particle-steps/s"});
   }
+  r.summary = summarySentences();
   r.facts.push_back({"replicas", std::to_string(result_.replicas) +
                                      (result_.replicas > 1 ? " (values: mean \u00b1 one standard error over them)" : "")});
   if (!result_.packings.empty()) {

@@ -14,4 +14,36 @@ std::string formatNumber(double v, int significant) {
   return b;
 }
 
+std::string formatWithError(double value, double error, const std::string& plusMinus, int significant) {
+  if (!std::isfinite(value) || !(std::isfinite(error) && error > 0))
+    return formatNumber(value, significant) + (std::isfinite(error) && error == 0 && std::isfinite(value) ? plusMinus + "0" : "");
+  // The decimal place of the error's second significant digit.
+  const int place = static_cast<int>(std::floor(std::log10(error))) - 1;
+  char b[96], e[48];
+  if (place >= 0) {
+    const double unit = std::pow(10.0, place);
+    std::snprintf(b, sizeof b, "%.0f", std::round(value / unit) * unit);
+    std::snprintf(e, sizeof e, "%.0f", std::round(error / unit) * unit);
+  } else {
+    std::snprintf(b, sizeof b, "%.*f", -place, value);
+    std::snprintf(e, sizeof e, "%.*f", -place, error);
+  }
+  // Very small or large numbers read better in exponent form.
+  if (std::fabs(value) >= 1e6 || (value != 0 && std::fabs(value) < 1e-4)) {
+    std::snprintf(b, sizeof b, "%.2g", value);
+    std::snprintf(e, sizeof e, "%.2g", error);
+  }
+  return std::string(b) + plusMinus + e;
+}
+
+std::string formatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "n/a";
+  const long long s = std::llround(seconds);
+  char b[48];
+  if (s < 60) std::snprintf(b, sizeof b, "%lld s", s);
+  else if (s < 3600) std::snprintf(b, sizeof b, "%lld min %lld s", s / 60, s % 60);
+  else std::snprintf(b, sizeof b, "%lld h %02lld min", s / 3600, (s % 3600) / 60);
+  return b;
+}
+
 }  // namespace silodem::studies

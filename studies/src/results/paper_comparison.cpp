@@ -12,8 +12,7 @@ namespace {
 constexpr double kPaperRadius = 10;  // d
 
 std::string withError(double mean, double sem, const std::string& unit) {
-  std::string t = formatNumber(mean, 3);
-  if (std::isfinite(sem)) t += " +- " + formatNumber(sem, 2);
+  const std::string t = formatWithError(mean, sem, " +- ", 3);
   return unit.empty() ? t : t + " " + unit;
 }
 

@@ -9,4 +9,14 @@ namespace silodem::studies {
 
 std::string formatNumber(double v, int significant = 6);
 
+// A value with its uncertainty, the digits set by the uncertainty: the error to two
+// significant digits and the value to the same decimal place ("18.35 +- 0.10",
+// "0.601830 +- 0.000041", "470 +- 38"). Without a finite error, the value to `significant`
+// digits alone. `plusMinus` is the separator (" +- " in JSON, " \u00b1 " on a page).
+std::string formatWithError(double value, double error, const std::string& plusMinus = " +- ",
+                            int significant = 4);
+
+// A wall-clock duration for people: "42 s", "5 min 21 s", "2 h 07 min".
+std::string formatDuration(double seconds);
+
 }  // namespace silodem::studies
