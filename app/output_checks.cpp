@@ -21,10 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string quoted(const std::string& s) {
-  return studies::jsonText(s);
-}
-
 // The nearest folder that exists at or above p (made absolute), or "" with `why` set when a
 // path component cannot be looked at (a name too long, a file in the middle of the path).
 fs::path nearestFolder(const fs::path& p, std::string& why) {
@@ -83,20 +79,20 @@ void checkRunOutput(const std::string& dir) {
   if (dir.empty()) throw studies::ConfigError("--out", "\"\"", "a non-empty folder path");
   std::string why;
   const fs::path near = nearestFolder(dir, why);
-  if (near.empty()) throw studies::ConfigError("--out", quoted(dir), allowed, why);
+  if (near.empty()) throw studies::ConfigError("--out", studies::jsonText(dir), allowed, why);
   if (const std::string e = probeWritable(near.string()); !e.empty())
-    throw studies::ConfigError("--out", quoted(dir), allowed, e);
+    throw studies::ConfigError("--out", studies::jsonText(dir), allowed, e);
   std::error_code ec;
   if (fs::is_directory(dir, ec)) {
     // Another process first: its folder holds a checkpoint that is not there to be resumed.
     if (studies::FolderLock::heldElsewhere(dir))
-      throw studies::ConfigError("--out", quoted(dir), "a folder no other silodem process is using",
+      throw studies::ConfigError("--out", studies::jsonText(dir), "a folder no other silodem process is using",
                                  "another silodem process is running in it; wait for it or stop it first");
     if (fs::exists(fs::path(dir) / "result.json", ec))
-      throw studies::ConfigError("--out", quoted(dir), "a folder without an earlier result.json",
+      throw studies::ConfigError("--out", studies::jsonText(dir), "a folder without an earlier result.json",
                                  "it already holds a result; use `silodem resume` or another folder");
     if (fs::exists(fs::path(dir) / studies::kCheckpointFileName, ec))
-      throw studies::ConfigError("--out", quoted(dir), "a folder without an interrupted run",
+      throw studies::ConfigError("--out", studies::jsonText(dir), "a folder without an interrupted run",
                                  std::string("it holds ") + studies::kCheckpointFileName +
                                      "; continue it with `silodem resume " + dir + "` or use another folder");
   }
@@ -104,10 +100,10 @@ void checkRunOutput(const std::string& dir) {
   const fs::path cache = fs::absolute(dir, ec).parent_path() / "packings";
   const fs::path cacheNear = nearestFolder(cache, why);
   if (cacheNear.empty())
-    throw studies::ConfigError("--out", quoted(dir), "a folder whose parent can hold the packing cache " + cache.string(),
+    throw studies::ConfigError("--out", studies::jsonText(dir), "a folder whose parent can hold the packing cache " + cache.string(),
                                why);
   if (const std::string e = probeWritable(cacheNear.string()); !e.empty())
-    throw studies::ConfigError("--out", quoted(dir), "a folder whose parent can hold the packing cache " + cache.string(), e);
+    throw studies::ConfigError("--out", studies::jsonText(dir), "a folder whose parent can hold the packing cache " + cache.string(), e);
 }
 
 void checkOutputFile(const std::string& field, const std::string& path) {
@@ -116,14 +112,14 @@ void checkOutputFile(const std::string& field, const std::string& path) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec && ec != std::errc::no_such_file_or_directory)
-    throw studies::ConfigError(field, quoted(path), allowed, ec.message());
-  if (fs::is_directory(st)) throw studies::ConfigError(field, quoted(path), allowed, "it is a folder");
+    throw studies::ConfigError(field, studies::jsonText(path), allowed, ec.message());
+  if (fs::is_directory(st)) throw studies::ConfigError(field, studies::jsonText(path), allowed, "it is a folder");
   const fs::path parent = fs::absolute(path, ec).parent_path();
   const fs::file_status pst = fs::status(parent, ec);
   if (!fs::is_directory(pst))
-    throw studies::ConfigError(field, quoted(path), allowed, "its folder " + parent.string() + " does not exist");
+    throw studies::ConfigError(field, studies::jsonText(path), allowed, "its folder " + parent.string() + " does not exist");
   if (const std::string e = probeWritable(parent.string()); !e.empty())
-    throw studies::ConfigError(field, quoted(path), allowed, e);
+    throw studies::ConfigError(field, studies::jsonText(path), allowed, e);
 }
 
 }  // namespace silodem::app

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "silodem/studies/checkpoint.h"
+#include "silodem/studies/json_units.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/scene_setup.h"
 #include "silodem/studies/scenes.h"
@@ -60,13 +61,13 @@ int main(int argc, char** argv) {
 
   const nlohmann::json cfgJson = toJson(cfg);
   nlohmann::json study = {{"config", cfgJson}, {"packing_cache", "/tmp/packings"}, {"app", {{"render", false}}},
-                          {"stage", "runs"}, {"next_run", 0}, {"particle_steps", 12345}, {"resumes", 0},
+                          {"replica", 0}, {"stage", "runs"}, {"next_run", 0}, {"particle_steps", 12345}, {"resumes", 0},
                           {"wall_seconds", 1.5}, {"result", {{"config", cfgJson}, {"runs", nlohmann::json::array()}}}};
   CheckpointData relax;
   relax.header = {{"kind", "checkpoint"}, {"format", 1}, {"study", study},
                   {"phase", {{"tag", "relax"}, {"run", "run0"}, {"speed", 0.1}, {"done", 5000},
-                             {"series", {{"time", exactNumbers({0.0, 0.5, 1.0})},
-                                         {"saturation", exactNumbers({0.1, std::nan(""), HUGE_VAL})}}},
+                             {"series", {{"time", quantities(std::vector<double>{0.0, 0.5, 1.0}, "tau")},
+                                         {"saturation_stress", quantities(std::vector<double>{0.1, std::nan(""), HUGE_VAL}, "mg/d^2")}}},
                              {"chunk_left", 200}}}};
   relax.state = state;
   relax.kept = {state};

@@ -9,6 +9,7 @@
 #include "silodem/render/line_plot_figure.h"
 #include "silodem/render/offscreen_context.h"
 #include "silodem/render/render_error.h"
+#include "figure_book.h"
 #include "study_figures.h"
 #include "text_style.h"
 
@@ -29,11 +30,11 @@ using detail::kStressUnit;
 using detail::kTau;
 using detail::slug;
 
-class CompareFigures {
+class CompareFigures : private detail::FigureBook {
  public:
   CompareFigures(const fs::path& out, const Comparison& c, const std::vector<StudyResult>& results,
                  const std::function<void(const std::string&)>& log)
-      : out_(out), c_(c), results_(results), log_(log) {}
+      : FigureBook(out / "figures", log), out_(out), c_(c), results_(results) {}
 
   std::vector<fs::path> run() {
     std::error_code ec;
@@ -49,25 +50,6 @@ class CompareFigures {
   }
 
  private:
-  template <class Draw>
-  void figure(const std::string& file, const std::string& section, const std::string& caption, Draw draw) {
-    const fs::path png = out_ / "figures" / file;
-    try {
-      draw(png);
-      written_.push_back(png);
-      report_.figures.push_back({"figures/" + file, caption, section});
-    } catch (const std::exception& e) {
-      note(file + " not drawn: " + e.what());
-    }
-  }
-  void note(const std::string& s) {
-    report_.notes.push_back(s);
-    if (log_) log_(s);
-  }
-  OffscreenContext& gl() {
-    if (!gl_) gl_ = std::make_unique<OffscreenContext>();
-    return *gl_;
-  }
   Rgb colourOf(std::size_t k) const { return paletteColour(k); }
 
   // A headline number against |v_s|, one curve per result, with error bars.
@@ -213,10 +195,6 @@ class CompareFigures {
   fs::path out_;
   const Comparison& c_;
   const std::vector<StudyResult>& results_;
-  std::function<void(const std::string&)> log_;
-  std::unique_ptr<OffscreenContext> gl_;
-  detail::Report report_;
-  std::vector<fs::path> written_;
 };
 
 }  // namespace

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "figure_book.h"
 #include "report_html.h"
 #include "silodem/render/colour.h"
 #include "silodem/render/line_plot_figure.h"
@@ -44,6 +45,7 @@ using Snapshot = studies::SnapshotResult;
 
 // "0.412 \u00b1 0.009" with a standard error, the value alone without one (NaN).
 std::string meanText(double mean, double sem);
+inline std::string meanText(const studies::ReplicaStat& s) { return meanText(s.mean, s.sem); }
 
 std::string signedFmt(double v);
 
@@ -75,30 +77,14 @@ std::vector<double> asDoubles(const std::vector<int64_t>& counts);
 
 bool anyFinitePoint(const std::vector<Curve>& curves);
 
-class StudyFigures {
+class StudyFigures : private FigureBook {
  public:
   StudyFigures(const fs::path& dir, const RenderStudyOptions& opt)
-      : dir_(dir), figures_(dir / "figures"), opt_(opt) {}
+      : FigureBook(dir / "figures", opt.log), dir_(dir), opt_(opt) {}
 
   std::vector<fs::path> run(const json& result);
  private:
 
-  // Draws one figure; a failure is logged and skipped, never fatal for the others.
-  template <class Draw>
-  void figure(const std::string& file, const std::string& section, const std::string& caption, Draw draw) {
-    const fs::path png = figures_ / file;
-    try {
-      draw(png);
-      written_.push_back(png);
-      report_.figures.push_back({"figures/" + file, caption, section});
-    } catch (const std::exception& e) {
-      note(file + " not drawn: " + e.what());
-    }
-  }
-
-  void note(const std::string& what);
-
-  OffscreenContext& gl();
 
   // ---- particles ----
 
@@ -164,22 +150,18 @@ class StudyFigures {
 
   // ---- report ----
 
-  static std::string meanText(const studies::ReplicaStat& s);
   std::vector<std::string> summarySentences() const;
   static std::vector<std::vector<std::string>> initialRows(const studies::InitialSummary& s);
 
   void writeTheReport();
 
-  fs::path dir_, figures_;
+  fs::path dir_;
   const RenderStudyOptions& opt_;
   studies::StudyResult result_;
-  std::unique_ptr<OffscreenContext> gl_;
   std::map<std::string, ParticleTable> tables_;
   std::vector<std::pair<double, double>> bands_;
   std::vector<std::string> bandNames_;
   double cylinderRadius_ = kNaN;
-  Report report_;
-  std::vector<fs::path> written_;
 };
 
 }  // namespace silodem::render::detail

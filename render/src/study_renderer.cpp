@@ -26,16 +26,6 @@ std::vector<fs::path> StudyFigures::run(const json& result) {
   return written_;
 }
 
-void StudyFigures::note(const std::string& what) {
-  report_.notes.push_back(what);
-  if (opt_.log) opt_.log(what);
-}
-
-OffscreenContext& StudyFigures::gl() {
-  if (!gl_) gl_ = std::make_unique<OffscreenContext>();
-  return *gl_;
-}
-
 void StudyFigures::packingFigures(const Snapshot& s) {
   const std::string section = "Initial packing";
   particleFigures({&s}, "packing-", "Initial packing", "Initial packing", section);

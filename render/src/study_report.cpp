@@ -13,10 +13,6 @@
 
 namespace silodem::render::detail {
 
-// "0.412 +- 0.009" with a standard error, the mean alone without one.
-std::string StudyFigures::meanText(const studies::ReplicaStat& s) {
-  return detail::meanText(s.mean, s.sem);
-}
 
 // The headline numbers in sentences, filled from the result.
 std::vector<std::string> StudyFigures::summarySentences() const {

@@ -23,8 +23,6 @@ std::string text(const json& j) {
   return {};
 }
 
-bool flag(const json& j) { return j.is_boolean() && j.get<bool>(); }
-
 double number(const json& j) {
   if (j.is_number()) return j.get<double>();
   if (j.is_object()) {
@@ -34,14 +32,6 @@ double number(const json& j) {
   return kNaN;
 }
 
-std::vector<double> numbers(const json& j) {
-  const json& a = j.is_object() ? member(j, "values") : j;
-  std::vector<double> out;
-  if (!a.is_array()) return out;
-  out.reserve(a.size());
-  for (const json& v : a) out.push_back(number(v));
-  return out;
-}
 
 json readResultJson(const std::filesystem::path& path) {
   std::ifstream in(path);

@@ -29,11 +29,7 @@ studies::StudyResult studyResultFrom(const nlohmann::json& result, const std::fi
 const nlohmann::json& member(const nlohmann::json& j, const char* key);
 // A string, or a number as its JSON text; anything else gives "".
 std::string text(const nlohmann::json& j);
-// True for JSON true only: a missing or malformed flag counts as not set.
-bool flag(const nlohmann::json& j);
 // Quantity-or-number: {"value": x}, x, or null / anything else -> NaN.
 double number(const nlohmann::json& j);
-// {"values": [...]}, or a bare array; null entries -> NaN.
-std::vector<double> numbers(const nlohmann::json& j);
 
 }  // namespace silodem::render::detail

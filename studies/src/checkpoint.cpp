@@ -170,19 +170,6 @@ double readExactNumber(const nlohmann::json& j) {
   throw StateFileError("checkpoint: expected a number, found " + j.dump().substr(0, 40));
 }
 
-nlohmann::json exactNumbers(const std::vector<double>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(exactNumber(x));
-  return a;
-}
-
-std::vector<double> readExactNumbers(const nlohmann::json& j) {
-  if (!j.is_array()) throw StateFileError("checkpoint: expected an array of numbers");
-  std::vector<double> v;
-  v.reserve(j.size());
-  for (const nlohmann::json& x : j) v.push_back(readExactNumber(x));
-  return v;
-}
 
 // ---- Checks ----------------------------------------------------------------------------------
 

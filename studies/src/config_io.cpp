@@ -38,10 +38,6 @@ std::string valueText(const json& v) {
   return s.size() <= 120 ? s : s.substr(0, 117) + "...";
 }
 
-// A name from outside as JSON text: quoted, with bytes that are not UTF-8 replaced.
-std::string asJsonString(const std::string& s) {
-  return jsonText(s);
-}
 
 std::string join(std::vector<std::string> names) {
   std::sort(names.begin(), names.end());
@@ -239,7 +235,7 @@ void validateStudyAndPreset(const StudyConfig& c) {
     names.push_back(s.name);
     if (s.name == c.study) study = &s;
   }
-  if (!study) throw ConfigError("study", asJsonString(c.study), "one of " + join(names));
+  if (!study) throw ConfigError("study", jsonText(c.study), "one of " + join(names));
   names.clear();
   bool presetKnown = false;
   for (const PresetInfo& p : study->presets) {
@@ -247,7 +243,7 @@ void validateStudyAndPreset(const StudyConfig& c) {
     presetKnown = presetKnown || p.name == c.preset;
   }
   if (!presetKnown) {
-    throw ConfigError("preset", asJsonString(c.preset), "one of " + join(names), "unknown preset of " + c.study);
+    throw ConfigError("preset", jsonText(c.preset), "one of " + join(names), "unknown preset of " + c.study);
   }
 }
 
@@ -424,7 +420,7 @@ StudyConfig fromJson(const json& j) {
         if (object && !object->is_object()) refuse(section, *object, "an object");
         if (object && section == "tradeoff" && c.study != "tradeoff")
           throw ConfigError("tradeoff", "{...}", "absent unless study is \"tradeoff\"",
-                            "study " + asJsonString(c.study) + " has no tradeoff grid");
+                            "study " + jsonText(c.study) + " has no tradeoff grid");
       }
     }
     (section.empty() ? topKeys : sectionKeys).push_back(nameOf(f));
@@ -464,7 +460,7 @@ void mergeInto(json& base, const json& overlay) {
 
 json loadConfigFile(const std::string& path) {
   const std::string allowed = "a readable file holding a JSON object";
-  const std::string shown = asJsonString(path);
+  const std::string shown = jsonText(path);
   // A directory opens as a stream and then throws std::ios_failure on reading; a FIFO or a
   // device would block or never end: only a regular file of sane size is read.
   std::error_code ec;
@@ -508,18 +504,18 @@ void applySet(json& cfg, const std::string& assignment) {
   const std::string form = "of the form key.path=value, e.g. packing.n=500";
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos) {
-    throw ConfigError("--set", asJsonString(assignment), form, "missing '='");
+    throw ConfigError("--set", jsonText(assignment), form, "missing '='");
   }
   const std::string path = trim(assignment.substr(0, eq));
   const std::string text = trim(assignment.substr(eq + 1));
-  if (path.empty()) throw ConfigError("--set", asJsonString(assignment), form, "empty key");
+  if (path.empty()) throw ConfigError("--set", jsonText(assignment), form, "empty key");
   json value;
   try {
     value = parseStrictJson(text);
   } catch (const json::exception&) {
     value = text;  // not JSON: a bare word such as hertz
   } catch (const JsonStructureError& e) {
-    throw ConfigError("--set", asJsonString(assignment),
+    throw ConfigError("--set", jsonText(assignment),
                       "a value without duplicate keys, nested at most " + std::to_string(kMaxJsonDepth) + " deep",
                       "in the value for " + path + ": " + e.what());
   }
@@ -567,11 +563,11 @@ ResolvedConfig resolveConfig(const std::string& study, const std::string& preset
   // result's config can be fed back in) but not change them behind the preset's back.
   auto requireSame = [&](const char* where) {
     if (j.at("study") != study) {
-      throw ConfigError("study", valueText(j.at("study")), asJsonString(study),
+      throw ConfigError("study", valueText(j.at("study")), jsonText(study),
                         std::string(where) + " names another study than the command line");
     }
     if (j.at("preset") != preset) {
-      throw ConfigError("preset", valueText(j.at("preset")), asJsonString(preset),
+      throw ConfigError("preset", valueText(j.at("preset")), jsonText(preset),
                         std::string(where) + " names another preset than the command line");
     }
   };

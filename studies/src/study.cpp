@@ -137,6 +137,7 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
   const auto wall0 = std::chrono::steady_clock::now();
   const std::string cache = opt.packingCache.empty() ? opt.outDir : opt.packingCache;
   const int replicas = cfg.packing.replicas;
+  const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();  // wall runs per replica
   const std::string cpPath = checkpointPath(opt.outDir);
 
   // The study's position: replica by replica, stage "packing" until that replica's packing is
@@ -184,7 +185,6 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     } catch (const ResultFormatError& e) {
       throw StateFileError(cpPath + ": not a valid silodem checkpoint: its result: " + e.what());
     }
-    const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();
     if ((stage != "packing" && stage != "runs") || result.config != cfgJson || nextRun > speeds || replica < 0 ||
         replica >= replicas || result.replicas != replicas ||
         result.packings.size() != static_cast<size_t>(replica + (stage == "runs")) ||
@@ -241,7 +241,6 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
     throw StateFileError(cpPath + ": not a valid silodem checkpoint: its wall run does not match its study progress");
 
   try {
-    const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();
     for (int k = replica; k < replicas; ++k) {
       const StudyConfig kCfg = replicaConfig(cfg, k);
       const nlohmann::json kJson = toJson(kCfg);

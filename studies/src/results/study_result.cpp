@@ -101,37 +101,29 @@ double fitValue(const FitResult& f, double FitResult::*member) { return f.ok ? f
 }  // namespace
 
 const std::vector<InitialField>& initialFields() {
+  using S = const SnapshotResult&;
   static const std::vector<InitialField> fields{
-      {"saturation_stress", "mg/d^2", &InitialSummary::saturationStress},
-      {"height", "d", &InitialSummary::height},
-      {"apparent_mass", "1", &InitialSummary::apparentMass},
-      {"packing_fraction", "1", &InitialSummary::packingFraction},
-      {"janssen_kappa", "1", &InitialSummary::janssenKappa},
-      {"janssen_l", "d", &InitialSummary::janssenL},
-      {"vanel_clement_kappa", "1", &InitialSummary::vanelClementKappa},
-      {"vanel_clement_l", "d", &InitialSummary::vanelClementL},
-      {"vanel_clement_a", "d", &InitialSummary::vanelClementA}};
+      {"saturation_stress", "mg/d^2", &InitialSummary::saturationStress, [](S n) { return n.saturationStress; }},
+      {"height", "d", &InitialSummary::height, [](S n) { return n.height; }},
+      {"apparent_mass", "1", &InitialSummary::apparentMass, [](S n) { return n.apparentMass; }},
+      {"packing_fraction", "1", &InitialSummary::packingFraction, [](S n) { return n.packingFraction; }},
+      {"janssen_kappa", "1", &InitialSummary::janssenKappa, [](S n) { return fitValue(n.janssen, &FitResult::kappa); }},
+      {"janssen_l", "d", &InitialSummary::janssenL, [](S n) { return fitValue(n.janssen, &FitResult::l); }},
+      {"vanel_clement_kappa", "1", &InitialSummary::vanelClementKappa,
+       [](S n) { return fitValue(n.vanelClement, &FitResult::kappa); }},
+      {"vanel_clement_l", "d", &InitialSummary::vanelClementL, [](S n) { return fitValue(n.vanelClement, &FitResult::l); }},
+      {"vanel_clement_a", "d", &InitialSummary::vanelClementA, [](S n) { return fitValue(n.vanelClement, &FitResult::a); }}};
   return fields;
 }
 
 InitialSummary summarizeInitial(const std::vector<PackingResult>& packings) {
   InitialSummary s;
-  std::vector<double> v[9];
-  for (const PackingResult& p : packings) {
-    const SnapshotResult& n = p.snapshot;
-    const double values[9] = {n.saturationStress,
-                              n.height,
-                              n.apparentMass,
-                              n.packingFraction,
-                              fitValue(n.janssen, &FitResult::kappa),
-                              fitValue(n.janssen, &FitResult::l),
-                              fitValue(n.vanelClement, &FitResult::kappa),
-                              fitValue(n.vanelClement, &FitResult::l),
-                              fitValue(n.vanelClement, &FitResult::a)};
-    for (int k = 0; k < 9; ++k) v[k].push_back(values[k]);
-    s.bestFit.push_back(n.bestFit);
+  for (const InitialField& f : initialFields()) {
+    std::vector<double> v;
+    for (const PackingResult& p : packings) v.push_back(f.of(p.snapshot));
+    s.*f.member = replicaStat(v);
   }
-  for (int k = 0; k < 9; ++k) s.*initialFields()[k].member = replicaStat(v[k]);
+  for (const PackingResult& p : packings) s.bestFit.push_back(p.snapshot.bestFit);
   return s;
 }
 
@@ -283,7 +275,6 @@ StudyResult readStudyResult(const json& j) {
     for (size_t k = 0; k < bands.size(); ++k)
       r.bands.push_back(readingPart("series[" + std::to_string(k) + "]", [&] { return seriesBandFromJson(bands[k]); }));
     r.paper = readingPart("paper", [&] { return paperFromJson(sum.at("paper")); });
-    return 0;
   });
   if (r.summaries.size() != r.runs.size()) throw ResultFormatError("summary.runs and runs differ in length");
   if (r.bands.size() != r.speeds.size()) throw ResultFormatError("summary.series and summary.speeds differ in length");

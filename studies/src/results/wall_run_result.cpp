@@ -61,13 +61,11 @@ DisplacementResult displacementFromJson(const json& j) {
     d.zInitialMin = readQuantity(s, "z_initial_min");
     d.zInitialMax = readQuantity(s, "z_initial_max");
     d.particles = readMember<int64_t>(s, "particles");
-    return 0;
   });
   readingPart("histogram", [&] {
     const json& h = j.at("histogram");
     d.histogramEdges = readQuantities(h, "bin_edges");
     d.histogramCounts = readMember<std::vector<int64_t>>(h, "counts");
-    return 0;
   });
   readingPart("map", [&] {
     const json& m = j.at("map");
@@ -75,7 +73,6 @@ DisplacementResult displacementFromJson(const json& j) {
     d.zEdges = readQuantities(m, "z_edges");
     d.meanDz = readNumberRows(m.at("mean_dz").at("values"));
     d.mapCounts = readMember<std::vector<std::vector<int64_t>>>(m, "counts");
-    return 0;
   });
   return d;
 }

@@ -102,8 +102,6 @@ class Checkpointer {
 
 nlohmann::json exactNumber(double v);           // a number, or "NaN" / "Infinity" / "-Infinity"
 double readExactNumber(const nlohmann::json& j);  // the inverse; throws StateFileError otherwise
-nlohmann::json exactNumbers(const std::vector<double>& v);
-std::vector<double> readExactNumbers(const nlohmann::json& j);
 
 // ---- The checks a state passes before it may be checkpointed ---------------------------------
 

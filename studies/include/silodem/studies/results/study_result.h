@@ -58,6 +58,7 @@ struct InitialField {
   const char* key;
   const char* unit;
   ReplicaStat InitialSummary::*member;
+  double (*of)(const SnapshotResult&);  // the number in one packing's snapshot (NaN: none)
 };
 const std::vector<InitialField>& initialFields();
 
