@@ -25,12 +25,13 @@ void read(const std::string& bytes) {
     }
     // Lossless numbers are read back from phase data the same way.
     for (const auto& [key, value] : d.header["phase"].items())
-      if (value.is_array()) {
-        try {
-          readExactNumbers(value);
-        } catch (const StateFileError&) {
+      if (value.is_array())
+        for (const auto& number : value) {
+          try {
+            readExactNumber(number);
+          } catch (const StateFileError&) {
+          }
         }
-      }
   } catch (const StateFileError&) {
   }
 }
