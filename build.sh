@@ -9,8 +9,10 @@ what=${1:-main}
 build_dir=${SILODEM_BUILD_DIR:-build}
 jobs=${SILODEM_JOBS:-$(nproc)}
 
+# lammps: the benchmark against LAMMPS; clang: the fuzz targets (fuzz/run.sh); chromium: the test
+# that opens the report pages in a real browser (tests/render/test_browser.cpp).
 packages=(cmake g++ make pkg-config libvtk9-dev libosmesa6-dev libeigen3-dev libcli11-dev
-          nlohmann-json3-dev libgtest-dev lammps clang)
+          nlohmann-json3-dev libgtest-dev lammps clang chromium)
 
 deps() {
   local missing=()

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "bench.h"
+#include "index_keeper.h"
 #include "output_checks.h"
 #include "progress_printer.h"
 #include "render_input.h"
@@ -149,6 +150,7 @@ int renderCommand(const std::string& dir, bool quiet) {
   }
   try {
     render::RenderStudyOptions o;
+    o.linkIndex = keepsIndex(dir);
     if (!quiet) o.log = [](const std::string& m) { std::fprintf(stderr, "render: %s\n", m.c_str()); };
     const auto files = render::renderStudy(dir, o);
     if (!quiet) std::fprintf(stderr, "render: %zu files written in %s\n", files.size(), dir.c_str());
@@ -156,6 +158,7 @@ int renderCommand(const std::string& dir, bool quiet) {
       std::fprintf(stderr, "silodem: render: %s: no figure or report could be written\n", dir.c_str());
       return kExitFailed;
     }
+    updateIndexOf(dir, quiet);
     return kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "silodem: render %s: %s\n", dir.c_str(), e.what());
@@ -267,6 +270,10 @@ int defaultCommand(bool quiet) {
     o.quiet = quiet;
     if (!quiet) std::fprintf(stderr, "silodem: running %s (preset quick)\n", study);
     const int rc = runCommand(o);
+    std::error_code ec;
+    if (rc == kExitOk && !gStopSignal && study == studies[1] &&
+        fs::exists(fs::path(kDefaultOutputFolder) / "index.html", ec))
+      std::printf("index:   %s/index.html (every run in the folder)\n", kDefaultOutputFolder);
     if (rc != kExitOk || gStopSignal) {
       // `resume` continues one study; say what else the default had still to run.
       if (study == studies[0])

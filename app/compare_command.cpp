@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "index_keeper.h"
 #include "output_checks.h"
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/json_units.h"
@@ -119,6 +120,7 @@ int compareCommand(const CompareOptions& o) {
       };
       render::renderComparison(out, c, results, log);
       std::printf("page:       %s/compare.html\n", out.c_str());
+      if (const auto index = updateIndexOf(out, o.quiet)) std::printf("index:      %s\n", index->c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "silodem: compare: figures not drawn: %s\n", e.what());
       return kExitFailed;

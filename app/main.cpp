@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "bench.h"
+#include "index_keeper.h"
 #include "bench_savings.h"
 #include "commands.h"
 #include "compare_command.h"
@@ -82,6 +83,10 @@ int dispatch(int argc, char** argv) {
   CLI::App* renderCmd = app.add_subcommand("render", "re-render figures and report of a finished run");
   renderCmd->add_option("dir", renderDir, "result folder")->required();
 
+  std::string indexFolder = kDefaultOutputFolder;
+  CLI::App* indexCmd = app.add_subcommand("index", "write FOLDER/index.html: every run in an output folder, on one page");
+  indexCmd->add_option("folder", indexFolder, "output folder (default ./silodem-out)");
+
   BenchOptions bench;
   CLI::App* b = app.add_subcommand("bench", "particle-steps per second on settled packings");
   b->add_option("--n", bench.smallN, "mobile grains in the R = 5 d packing");
@@ -122,6 +127,7 @@ int dispatch(int argc, char** argv) {
   if (*referenceCmd) return configReferenceCommand();
   if (*listCmd) return listCommand();
   if (*renderCmd) return renderCommand(renderDir, quiet);
+  if (*indexCmd) return indexCommand(indexFolder);
   if (*compareCmd) {
     compare.outGiven = compareCmd->count("--out") > 0;
     compare.render = compareCmd->count("--no-render") == 0;

@@ -35,6 +35,7 @@ add_library(silodem_render STATIC
   src/line_plot_figure.cpp
   src/number_text.cpp
   src/offscreen_context.cpp
+  src/output_index.cpp
   src/panel_captions.cpp
   src/pareto_figure.cpp
   src/particle_figure.cpp

@@ -350,3 +350,10 @@ TEST(Results, AValueIsWrittenToTheDigitsOfItsError) {
   EXPECT_EQ(formatDuration(321), "5 min 21 s");
   EXPECT_EQ(formatDuration(7650), "2 h 07 min");
 }
+
+TEST(Results, RatesForPeopleHaveAShortExponent) {
+  EXPECT_EQ(formatRate(1.3512e7), "1.35e7");
+  EXPECT_EQ(formatRate(9717008000.0), "9.72e9");
+  EXPECT_EQ(formatRate(9.9996e6), "1e7");  // the mantissa's rounding carries into the exponent
+  EXPECT_EQ(formatRate(3000), "3000");
+}

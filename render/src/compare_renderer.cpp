@@ -147,13 +147,26 @@ class CompareFigures : private detail::FigureBook {
            [&](const fs::path& png) { renderLinePlot(curves, f, png, &gl()); });
   }
 
+  // A headline number's key for people: the words of headlineFields, else the key's own words.
+  static std::string words(const std::string& key) {
+    for (const studies::HeadlineField& f : studies::headlineFields())
+      if (key == f.key) return f.words;
+    std::string w = key;
+    std::replace(w.begin(), w.end(), '_', ' ');
+    return w;
+  }
+
   void page() {
     detail::Report& r = report_;
     r.title = "silodem compare: " + c_.study;
+    r.subtitle = std::to_string(c_.names.size()) + " results; differences from the first, in standard errors";
+    std::error_code ec;
+    if (fs::exists(out_.parent_path() / "index.html", ec)) r.up = {"../index.html", "\u2191 all runs in this output folder", ""};
+    if (fs::exists(out_ / "compare.json", ec)) r.files.push_back({"compare.json", "compare.json", "the comparison's numbers"});
     for (std::size_t k = 0; k < c_.names.size(); ++k)
       r.facts.push_back({"result " + std::to_string(k + 1), c_.names[k] + " (" + std::to_string(results_[k].replicas) +
                                                                 (results_[k].replicas == 1 ? " replica)" : " replicas)")});
-    detail::ReportTable cfg{"Config differences", {"field"}, {}};
+    detail::ReportTable cfg{"Config differences", {"field"}, {}, "The config fields whose values differ between the results."};
     for (const std::string& n : c_.names) cfg.header.push_back(n);
     for (const studies::ConfigDifference& d : c_.config) {
       std::vector<std::string> row{d.key};
@@ -161,16 +174,17 @@ class CompareFigures : private detail::FigureBook {
       cfg.rows.push_back(row);
     }
     if (!cfg.rows.empty()) r.tables.push_back(cfg);
-    detail::ReportTable t{"Headline numbers (mean \u00b1 standard error over replicas); differences from " + c_.names[0] +
-                              " in standard errors z; * beyond 2",
+    detail::ReportTable t{"Headline numbers",
                           {"group", "number", "unit"},
-                          {}};
+                          {},
+                          "Values: mean \u00b1 one standard error over the replicas. Differences from " + c_.names[0] +
+                              ", with z = difference / combined standard error in brackets; * marks |z| > 2."};
     for (std::size_t k = 0; k < c_.names.size(); ++k) {
       t.header.push_back(c_.names[k]);
       if (k > 0) t.header.push_back("difference (z)");
     }
     for (const ComparedNumber& n : c_.numbers) {
-      std::vector<std::string> row{n.group, n.key, n.unit};
+      std::vector<std::string> row{n.group, words(n.key), n.unit};
       for (std::size_t k = 0; k < n.stats.size(); ++k) {
         row.push_back(detail::meanText(n.stats[k].mean, n.stats[k].sem));
         if (k == 0) continue;

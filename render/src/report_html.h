@@ -1,6 +1,9 @@
 #pragma once
-// Internal: report.html, a static page that opens from disk: the config as pretty JSON, the
-// headline numbers (lists, tables) and every figure with its caption.
+// Internal: the static HTML pages (report.html, compare.html): a title, a table of contents,
+// the summary in sentences, the provenance, lists, tables of headline numbers, every figure
+// with its caption grouped by section, links to the data files, and the config. The page
+// opens from disk anywhere: relative links only, the style inline, no script, no network, and a
+// print stylesheet so that it prints to PDF as a document.
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +23,7 @@ struct ReportTable {
   std::string title;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  std::string note;  // a sentence under the table (what the errors are, ...)
 };
 
 // A bulleted list under its own heading (e.g. recommendations), shown before the tables.
@@ -28,20 +32,44 @@ struct ReportList {
   std::vector<std::string> items;
 };
 
+// A link to a file of the run, relative to the page, with what it holds.
+struct ReportLink {
+  std::string href;
+  std::string text;
+  std::string what;
+};
+
 struct Report {
   std::string title;
-  std::vector<std::pair<std::string, std::string>> facts;  // study, preset, commit, ...
+  std::string subtitle;  // one line under the title
+  ReportLink up;         // the output folder's index, when there is one (href empty: none)
+  std::vector<std::pair<std::string, std::string>> facts;  // shown under "Provenance"
   std::vector<std::string> summary;  // sentences, shown first under "Summary"
   std::vector<ReportList> lists;
   std::vector<ReportTable> tables;
   std::vector<ReportFigure> figures;
-  std::vector<std::string> notes;  // pieces skipped
+  std::vector<ReportLink> files;     // the data files, under "Files"
+  std::vector<std::string> notes;    // pieces skipped
   nlohmann::json config;
 };
 
+// The page's HTML. Every heading has an id, listed in the table of contents.
+std::string reportHtml(const Report& report);
+
 // Written atomically (temporary file, then rename). Throws RenderError when it cannot write.
 void writeReport(const Report& report, const std::filesystem::path& html);
+void writeHtmlFile(const std::string& text, const std::filesystem::path& html);
 
 std::string escapeHtml(const std::string& s);
+
+// A folder's own name ("upward-sweep-20261216-204506", also for "dir/" and "."): pages are
+// shared, so they never show the machine's absolute paths.
+std::string folderName(const std::filesystem::path& dir);
+
+// "2026-12-16T20:45:06Z" (result.json's times) as "2026-12-16 20:45:06 UTC"; other text as it is.
+std::string whenText(const std::string& iso);
+
+// The stylesheet every page shares: screen and print.
+const char* pageStyle();
 
 }  // namespace silodem::render::detail

@@ -52,6 +52,9 @@ std::string signedFmt(double v);
 // File-name safe: letters, digits, '-', '_', '.'; '+' becomes 'p' so that signs survive.
 std::string slug(const std::string& s);
 
+// The section of the figures over all wall speeds (shown first on the page).
+inline const std::string kSweepSection = "Wall-speed sweep";
+
 inline const std::string kTau = sym("\u03c4", "tau");
 inline const std::string kSigmaZZ = sym("\u03c3_zz", "sigma_zz");
 inline const std::string kDeltaZ = sym("\u03b4z", "delta z");

@@ -47,7 +47,7 @@ void StudyFigures::sweepFigures() {
     return c;
   };
   auto sideName = [&](bool isUp) { return both ? (isUp ? " (upward)" : " (downward)") : std::string(); };
-  const std::string section = "Wall-speed sweep";
+  const std::string& section = kSweepSection;
   const std::string speed = "|v_s| (d/" + kTau + ")";
   const std::string replicas = replicaNote(result_.replicas);
 
@@ -135,7 +135,7 @@ void StudyFigures::bandFigures() {
     f.title = one.title;
     f.xLabel = "wall displacement (d)";
     f.yLabel = one.yLabel;
-    figure(one.file, "Wall-speed sweep", one.caption + replicas,
+    figure(one.file, kSweepSection, one.caption + replicas,
            [&](const fs::path& png) { renderLinePlot(curves, f, png, &gl()); });
   }
 }

@@ -10,6 +10,7 @@
 #include "silodem/render/offscreen_context.h"
 #include "silodem/render/pareto_figure.h"
 #include "silodem/render/render_error.h"
+#include "silodem/studies/results/number_text.h"
 #include "tradeoff_result.h"
 
 namespace fs = std::filesystem;
@@ -19,6 +20,7 @@ namespace silodem::render::detail {
 
 namespace {
 
+using studies::TradeoffBase;
 using studies::TradeoffParetoPoint;
 using studies::TradeoffQuantity;
 using studies::TradeoffResult;
@@ -109,13 +111,15 @@ std::string valueText(const TradeoffRun& r) {
 ReportTable runsTable(const TradeoffResult& t) {
   ReportTable table{"Runs: cost and error against the sweep's reference (%)",
                     {"sweep", "value", "tag", "status", "wall (s)", "p-steps/s"},
-                    {}};
+                    {},
+                    "Each run's error of every quantity against the most accurate setting of its sweep, in per cent, "
+                    "with its one-sigma uncertainty from replicas where known."};
   for (const TradeoffQuantity& q : t.quantities)
     table.header.push_back((q.label.empty() ? q.key : q.label) + (q.errorIsValue() ? " (value, %)" : " (%)"));
   for (const TradeoffRun& r : t.runs) {
     if (r.duplicate()) continue;
     std::vector<std::string> row{r.sweep, valueText(r), r.tag, r.status, fmt(r.wallSeconds),
-                                 fmt(r.particleStepsPerSecond)};
+                                 studies::formatRate(r.particleStepsPerSecond)};
     for (const TradeoffQuantity& q : t.quantities) row.push_back(percent(r.error(q.key), r.uncertainty(q.key)));
     table.rows.push_back(std::move(row));
   }
@@ -142,24 +146,33 @@ std::string caption(const TradeoffResult& t, std::size_t failed, std::size_t dup
   return c;
 }
 
-// A fact of the machine or the base setting as its JSON form holds it: a number, a quantity
-// ({value, unit}) or a text.
-std::string factText(const json& v) {
-  if (v.is_number()) return fmt(v.get<double>(), 4);
-  if (v.is_string()) return v.get<std::string>();
-  if (!v.is_object() || !v.contains("value") || !v["value"].is_number()) return "n/a";
-  const std::string unit = v.value("unit", "");
-  return fmt(v["value"].get<double>(), 4) + (unit.empty() || unit == "1" ? "" : " " + unit);
-}
-
+// The provenance and the base setting for people, from the typed result.
 void addFacts(Report& report, const fs::path& dir, const TradeoffResult& t) {
-  report.facts.push_back({"folder", fs::absolute(dir).lexically_normal().string()});
-  report.facts.push_back({"study", "tradeoff"});
-  report.facts.push_back({"complete", t.complete ? "yes" : "no (partial result)"});
-  report.facts.push_back({"schema version", std::to_string(t.schemaVersion)});
-  for (const auto& [prefix, part] :
-       {std::pair<std::string, json>{"machine ", toJson(t.machine)}, {"base ", toJson(t.base)}})
-    for (const auto& [k, v] : part.items()) report.facts.push_back({prefix + k, factText(v)});
+  // The page is shared: the folder by its own name, never the machine's absolute path.
+  report.facts.push_back({"folder", folderName(dir) + " (this page's folder)"});
+  report.facts.push_back({"study", "tradeoff" + (t.preset.empty() ? std::string() : " (preset " + t.preset + ")")});
+  report.facts.push_back({"complete", t.complete ? "yes" : "no: the result is partial"});
+  const studies::ProvenanceResult& p = t.provenance;
+  if (!p.startTime.empty()) report.facts.push_back({"started", whenText(p.startTime)});
+  if (!p.endTime.empty()) {
+    report.facts.push_back({"finished", whenText(p.endTime)});
+    report.facts.push_back({"wall time", studies::formatDuration(p.wallSeconds)});
+    report.facts.push_back({"speed", studies::formatRate(p.particleStepsPerSecond) + " particle-steps/s"});
+  }
+  report.facts.push_back({"threads", std::to_string(t.machine.threads) + " of " +
+                                         std::to_string(t.machine.hardwareThreads) + " hardware threads"});
+  if (!p.version.empty())
+    report.facts.push_back({"silodem", p.version + ", commit " + p.commit + ", " + p.buildType + " build"});
+  const TradeoffBase& b = t.base;
+  report.facts.push_back({"base setting", std::to_string(b.n) + " grains in R = " + fmt(b.radius) + " d; dt = " +
+                                              fmt(b.dt) + " tau, k_n = " + fmt(b.kn) + ", gamma_n = " + fmt(b.gammaN) +
+                                              ", skin = " + fmt(b.skin) + " d"});
+  report.facts.push_back({"base wall program", "v_s = " + fmt(b.wallSpeed) + " d/tau over " + fmt(b.moveDistance) +
+                                                   " d, then relaxed until the kinetic energy per grain is below " +
+                                                   fmt(b.settleThreshold) + " mgd, at most " + fmt(b.relaxMaxTime) +
+                                                   " tau"});
+  report.facts.push_back({"replicas", std::to_string(b.replicas) + " (seed " + std::to_string(b.seed) + " on)"});
+  report.facts.push_back({"result schema", "version " + std::to_string(t.schemaVersion) + " (SCHEMA.md)"});
 }
 
 }  // namespace

@@ -9,6 +9,8 @@ if(NOT TARGET nlohmann_json::nlohmann_json)
 endif()
 
 add_executable(render_tests
+  test_browser.cpp
+  test_index.cpp
   test_offscreen.cpp
   test_particles.cpp
   test_plots.cpp

@@ -32,6 +32,13 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// How often `what` occurs in `text`.
+inline std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 // The whole of a (small) text file, e.g. a report.
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);

@@ -35,12 +35,6 @@ PixelBox inside(const ParetoPanelLayout& p) {
   return {int(p.left) + 4, int(p.bottom) + 4, int(p.right) - 4, int(p.top) - 4};
 }
 
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
 }  // namespace
 
 TEST(ParetoFigure, MarkersLandOnTheirData) {
@@ -128,11 +122,11 @@ TEST(Study, TradeoffRendersParetoFigureAndReport) {
   }
   // One row per run that ran or failed, none for the two that repeat the base run.
   const std::size_t runs = tradeoff_fixture::result().runs.size();
-  EXPECT_EQ(count(html, "<tr><td>"), runs - 2);
+  EXPECT_EQ(count(html, "<tr><td"), runs - 2);
   EXPECT_EQ(html.find("dt_0.0001"), std::string::npos);
   EXPECT_NE(html.find("numerical failure: overlap 0.12 d"), std::string::npos);
-  EXPECT_NE(html.find("<td>3580</td>"), std::string::npos);       // kn 2e3, max overlap 35.8: in %, whole
-  EXPECT_NE(html.find("<td>0.26 \u00b1 8</td>"), std::string::npos);  // dt 5e-5, saturation stress
+  EXPECT_NE(html.find("<td class=\"num\">3580</td>"), std::string::npos);       // kn 2e3, max overlap 35.8: in %, whole
+  EXPECT_NE(html.find("<td class=\"num\">0.26 \u00b1 8</td>"), std::string::npos);  // dt 5e-5, saturation stress
   EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& s) { return s.find("size_200") != std::string::npos; }));
 }
 

@@ -36,6 +36,20 @@ std::string formatWithError(double value, double error, const std::string& plusM
   return std::string(b) + plusMinus + e;
 }
 
+std::string formatRate(double v) {
+  if (!std::isfinite(v) || std::fabs(v) < 1e4) return formatNumber(v, 3);
+  int exponent = static_cast<int>(std::floor(std::log10(std::fabs(v))));
+  double mantissa = v / std::pow(10.0, exponent);
+  // 9.996e6 rounds to 10.0: carry into the exponent.
+  if (std::fabs(std::round(mantissa * 100.0) / 100.0) >= 10.0) {
+    mantissa /= 10.0;
+    ++exponent;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3ge%d", mantissa, exponent);
+  return buf;
+}
+
 std::string formatDuration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "n/a";
   const long long s = std::llround(seconds);

@@ -147,16 +147,19 @@ RunSummary runSummary(const WallRunResult& run) {
 
 const std::vector<HeadlineField>& headlineFields() {
   static const std::vector<HeadlineField> fields{
-      {"initial_saturation_stress", "mg/d^2", &RunSummary::initialSaturationStress},
-      {"min_saturation_stress", "mg/d^2", &RunSummary::minSaturationStress},
-      {"min_saturation_wall_distance", "d", &RunSummary::minSaturationWallDistance},
-      {"stop_saturation_stress", "mg/d^2", &RunSummary::stopSaturationStress},
-      {"final_saturation_stress", "mg/d^2", &RunSummary::finalSaturationStress},
-      {"initial_apparent_mass", "1", &RunSummary::initialApparentMass},
-      {"final_apparent_mass", "1", &RunSummary::finalApparentMass},
-      {"final_kappa", "1", &RunSummary::finalKappa},
-      {"final_l", "d", &RunSummary::finalL},
-      {"height_change_percent", "%", &RunSummary::heightChangePercent}};
+      {"initial_saturation_stress", "mg/d^2", &RunSummary::initialSaturationStress,
+       "saturation stress before the wall moves"},
+      {"min_saturation_stress", "mg/d^2", &RunSummary::minSaturationStress, "least saturation stress while moving"},
+      {"min_saturation_wall_distance", "d", &RunSummary::minSaturationWallDistance,
+       "wall travel at the least saturation stress"},
+      {"stop_saturation_stress", "mg/d^2", &RunSummary::stopSaturationStress,
+       "saturation stress when the wall stops"},
+      {"final_saturation_stress", "mg/d^2", &RunSummary::finalSaturationStress, "saturation stress after relaxing"},
+      {"initial_apparent_mass", "1", &RunSummary::initialApparentMass, "apparent mass before the wall moves"},
+      {"final_apparent_mass", "1", &RunSummary::finalApparentMass, "apparent mass after relaxing"},
+      {"final_kappa", "1", &RunSummary::finalKappa, "Janssen kappa after relaxing"},
+      {"final_l", "d", &RunSummary::finalL, "Janssen l after relaxing"},
+      {"height_change_percent", "%", &RunSummary::heightChangePercent, "pile height change after relaxing"}};
   return fields;
 }
 

@@ -22,6 +22,9 @@ struct RenderStudyOptions {
   bool strips = true;             // all snapshots of a run side by side
   std::size_t maxStripPanels = 6; // a strip of a longer run picks this many, first and last kept
   bool report = true;             // report.html
+  // The folder above keeps an index of its runs (output_index.h): the report links up to it.
+  // Also linked, without this, where ../index.html exists.
+  bool linkIndex = false;
   // Told about every piece skipped (missing data, a fit that failed, a figure that threw).
   std::function<void(const std::string&)> log;
 };

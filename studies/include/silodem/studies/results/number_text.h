@@ -16,6 +16,10 @@ std::string formatNumber(double v, int significant = 6);
 std::string formatWithError(double value, double error, const std::string& plusMinus = " +- ",
                             int significant = 4);
 
+// A large count or rate for people, three significant digits with a short exponent: "1.35e7",
+// "9.72e9"; below 1e4 as formatNumber writes it.
+std::string formatRate(double v);
+
 // A wall-clock duration for people: "42 s", "5 min 21 s", "2 h 07 min".
 std::string formatDuration(double seconds);
 

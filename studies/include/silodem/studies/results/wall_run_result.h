@@ -57,6 +57,7 @@ struct HeadlineField {
   const char* key;
   const char* unit;
   double RunSummary::*member;
+  const char* words;  // the number for people, as a report's row names it
 };
 // Every headline number of RunSummary, in the order of SCHEMA.md.
 const std::vector<HeadlineField>& headlineFields();
