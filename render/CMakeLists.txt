@@ -7,6 +7,7 @@ find_package(VTK 9 REQUIRED COMPONENTS
   CommonColor CommonCore CommonDataModel CommonExecutionModel
   ChartsCore
   IOImage
+  IOXML                     # the ParaView files (vtkXMLPolyDataWriter)
   ImagingCore               # vtkImageShrink3D (supersampling)
   InteractionStyle          # else vtkContextView warns
   RenderingAnnotation
@@ -37,12 +38,14 @@ add_library(silodem_render STATIC
   src/offscreen_context.cpp
   src/output_index.cpp
   src/panel_captions.cpp
+  src/paraview_files.cpp
   src/pareto_figure.cpp
   src/particle_figure.cpp
   src/png_output.cpp
   src/report_html.cpp
   src/snapshot_csv.cpp
   src/study_figure_text.cpp
+  src/study_paraview_files.cpp
   src/study_particle_figures.cpp
   src/study_renderer.cpp
   src/study_report.cpp
@@ -50,6 +53,7 @@ add_library(silodem_render STATIC
   src/study_stress_figures.cpp
   src/study_sweep_figures.cpp
   src/study_result.cpp
+  src/text_file.cpp
   src/text_style.cpp
   src/tradeoff_result.cpp
   src/tradeoff_study.cpp

@@ -22,6 +22,7 @@ add_library(silodem_studies
   src/scenes.cpp
   src/fits.cpp
   src/measurements.cpp
+  src/grain_stress.cpp
   src/atomic_file.cpp
   src/state_file.cpp
   src/checkpoint.cpp

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "silodem/studies/grain_stress.h"
 #include "silodem/studies/measurements.h"
 
 using namespace silodem;
@@ -54,6 +55,18 @@ struct Scene {
 };
 
 double slabVolume(double R, double h) { return kPi * R * R * h; }
+
+// n grains stacked on the axis, resting on the floor; each contact carries the weight of the
+// grains above it.
+void stackColumn(Scene& s, int n) {
+  for (int k = 0; k < n; ++k) {
+    int i = s.add({0, 0, kA + k});
+    if (k == 0)
+      s.wall(ContactKind::Floor, i, {0, 0, kA}, {0, 0, n * kM * kG}, n * kM * kG);
+    else
+      s.pair(i, i - 1, {0, 0, (n - k) * kM * kG});
+  }
+}
 
 // A simple cubic lattice (spacing d, so neighbours touch) of `layers` layers filling the
 // cylinder, centres at z = floorZ + 0.5 + k; with `baseLayer` the bottom layer is immobile.
@@ -261,13 +274,7 @@ TEST(Stress, ColumnOnTheFloorCarriesTheWeightAboveEachCentre) {
   // the grains above plus half of itself.
   Scene s;
   const int n = 8;
-  for (int k = 0; k < n; ++k) {
-    int i = s.add({0, 0, kA + k});
-    if (k == 0)
-      s.wall(ContactKind::Floor, i, {0, 0, kA}, {0, 0, n * kM * kG}, n * kM * kG);
-    else
-      s.pair(i, i - 1, {0, 0, (n - k) * kM * kG});
-  }
+  stackColumn(s, n);
   const double h = 1;
   StressProfile p = stressProfile(s.view(), s.floorZ, s.floorZ + n, {h});
   ASSERT_GE(p.z.size(), static_cast<size_t>(n));
@@ -649,4 +656,56 @@ TEST(Displacements, NothingSelectedGivesEmptyHistogram) {
   EXPECT_TRUE(d.histogramCounts.empty());
   for (const auto& row : d.meanDz)
     for (double v : row) EXPECT_TRUE(std::isnan(v));
+}
+
+// ---- the stress of each grain ------------------------------------------------------------
+
+TEST(GrainStress, ColumnGrainCarriesTheWeightAboveItOverItsVolume) {
+  // The stacked column: grain k is pressed by (n - 1 - k) m g from above and (n - k) m g from
+  // below; half of each pair's b F (b = 1 d) is its own, the floor contact (b = a) all of it.
+  Scene s;
+  const int n = 6;
+  stackColumn(s, n);
+  const std::vector<GrainStress> g = grainStresses(s.view());
+  ASSERT_EQ(g.size(), static_cast<size_t>(n));
+  const double volume = 4.0 / 3.0 * kPi * kA * kA * kA;
+  for (int k = 0; k < n; ++k) {
+    const double above = 0.5 * (n - 1 - k) * kM * kG;
+    const double below = k == 0 ? kA * n * kM * kG : 0.5 * (n - k) * kM * kG;
+    EXPECT_NEAR(g[k].zz, (above + below) / volume, 1e-12) << k;
+    EXPECT_GT(g[k].zz, 0) << "compressive must be positive";
+    for (double c : {g[k].xx, g[k].yy, g[k].xy, g[k].xz, g[k].yz}) EXPECT_NEAR(c, 0, 1e-15);
+  }
+}
+
+TEST(GrainStress, SummedOverASlabItIsTheSlabProfile) {
+  // One definition: V_i sigma_i summed over the grains of a slab, over the slab's volume, is
+  // the slab profile, kinetic part included, for any slab thickness.
+  Scene s;
+  buildLattice(s, 8, true);
+  for (size_t i = 0; i < s.vel.size(); i += 7) s.vel[i] = {0.01, -0.02, 0.03 * (i % 3)};
+  const std::vector<GrainStress> g = grainStresses(s.view());
+  const double volume = 4.0 / 3.0 * kPi * kA * kA * kA;
+  for (double h : {1.0, 2.0, 0.5}) {
+    const StressProfile p = stressProfile(s.view(), s.floorZ, s.floorZ + 8, {h});
+    std::vector<double> sum(p.z.size(), 0.0);
+    for (size_t i = 0; i < s.pos.size(); ++i) {
+      const double k = std::floor((s.pos[i].z - (p.z[0] - h / 2)) / h);
+      if (k >= 0 && k < static_cast<double>(sum.size())) sum[static_cast<size_t>(k)] += volume * g[i].zz;
+    }
+    for (size_t k = 0; k < sum.size(); ++k)
+      EXPECT_NEAR(sum[k] / slabVolume(s.R, h), p.sigmaZZ[k], 1e-12 * (1 + std::fabs(p.sigmaZZ[k]))) << h << " " << k;
+  }
+}
+
+TEST(GrainStress, ShearContactIsSymmetric) {
+  // A tilted pair force gives an off-diagonal part; the tensor is symmetrised.
+  Scene s;
+  int i = s.add({0, 0, 1.5}), j = s.add({0, 0, 0.5});
+  s.pair(i, j, {0.3, 0, 2.0});
+  const std::vector<GrainStress> g = grainStresses(s.view());
+  const double volume = 4.0 / 3.0 * kPi * kA * kA * kA;
+  EXPECT_NEAR(g[0].xz, 0.5 * 0.5 * (1.0 * 0.3) / volume, 1e-14);  // b = (0, 0, 1)
+  EXPECT_NEAR(g[1].xz, g[0].xz, 1e-14);
+  EXPECT_NEAR(g[0].zz, 0.5 * 2.0 / volume, 1e-14);
 }

@@ -3,6 +3,8 @@
 // on the apparent mass, in JSON that validates against the documented schema.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +17,7 @@
 #include "silodem/studies/results/study_result.h"
 #include "silodem/studies/scenes.h"
 #include "silodem/studies/state_file.h"
+#include "silodem/studies/snapshot.h"
 #include "silodem/studies/study.h"
 
 using namespace silodem;
@@ -141,6 +144,39 @@ TEST_F(TinySweeps, UpwardWallLowersTheApparentMass) {
   EXPECT_LT(stop, start - 0.05) << "start " << start << " stop " << stop;
   EXPECT_TRUE(r["complete"].get<bool>());
   EXPECT_TRUE(fs::exists(cache_ / "upward-sweep" / run0["snapshots"][0]["particles_file"].get<std::string>()));
+
+  // Each snapshot's grains carry their motion and stress, and its contact network lies beside
+  // it: one row a contact, every pair with a partner, every force compressive.
+  const std::string csv = (cache_ / "upward-sweep" / run0["snapshots"][1]["particles_file"].get<std::string>()).string();
+  std::ifstream grains(csv);
+  std::string header;
+  std::getline(grains, header);
+  EXPECT_EQ(header, "id,x,y,z,radius,immobile,z_initial,vx,vy,vz,wx,wy,wz,s_xx,s_yy,s_zz,s_xy,s_xz,s_yz");
+  std::size_t nGrains = 0;
+  for (std::string line; std::getline(grains, line);) ++nGrains;
+  std::ifstream contacts(contactCsvPath(csv));
+  ASSERT_TRUE(contacts.good()) << contactCsvPath(csv);
+  std::getline(contacts, header);
+  EXPECT_EQ(header, "id_i,id_j,kind,x_i,y_i,z_i,x_j,y_j,z_j,fx,fy,fz,fn,ft,zeta,overlap");
+  std::size_t rows = 0, pairs = 0, walls = 0;
+  for (std::string line; std::getline(contacts, line); ++rows) {
+    std::stringstream cells(line);
+    std::vector<std::string> c;
+    for (std::string cell; std::getline(cells, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 16u) << line;
+    if (c[2] == "pair") {
+      ++pairs;
+      EXPECT_GE(std::stoll(c[1]), 0) << line;
+    } else {
+      ++walls;
+      EXPECT_EQ(c[1], "-1") << line;
+    }
+    EXPECT_GT(std::stod(c[12]), 0.0) << line;  // F_n
+    EXPECT_GT(std::stod(c[15]), 0.0) << line;  // overlap
+  }
+  EXPECT_GT(pairs, nGrains);  // a settled pile: more than one contact a grain
+  EXPECT_GT(walls, 10u);
+  EXPECT_EQ(rows, pairs + walls);
 }
 
 TEST_F(TinySweeps, DownwardWallRaisesTheApparentMass) {

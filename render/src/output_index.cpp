@@ -12,6 +12,7 @@
 #include "silodem/studies/results/number_text.h"
 #include "silodem/studies/results/study_result.h"
 #include "study_result.h"
+#include "text_file.h"
 #include "tradeoff_result.h"
 
 namespace silodem::render {
@@ -177,7 +178,7 @@ fs::path writeOutputIndex(const fs::path& folder) {
   }
   o << "</table>\n</body>\n</html>\n";
   const fs::path html = folder / "index.html";
-  detail::writeHtmlFile(o.str(), html);
+  detail::writeTextAtomic(o.str(), html);
   return html;
 }
 

@@ -1,7 +1,5 @@
 #include "report_html.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <fstream>
@@ -9,6 +7,7 @@
 #include <system_error>
 
 #include "silodem/render/render_error.h"
+#include "text_file.h"
 
 namespace silodem::render::detail {
 
@@ -156,9 +155,14 @@ std::string reportHtml(const Report& r) {
   }
   if (!r.files.empty()) {
     body << h.add("Files") << "<ul>\n";
-    for (const ReportLink& l : r.files)
+    for (const ReportLink& l : r.files) {
+      if (l.href.empty()) {  // a sentence about files, no link
+        body << "<li>" << escapeHtml(l.what) << "</li>\n";
+        continue;
+      }
       body << "<li><a href=\"" << escapeHtml(l.href) << "\">" << escapeHtml(l.text) << "</a>"
            << (l.what.empty() ? "" : ": " + escapeHtml(l.what)) << "</li>\n";
+    }
     body << "</ul>\n";
   }
   if (!r.notes.empty()) {
@@ -183,21 +187,6 @@ std::string reportHtml(const Report& r) {
   return o.str();
 }
 
-void writeHtmlFile(const std::string& text, const std::filesystem::path& html) {
-  const auto tmp = html.parent_path() / ("." + html.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw RenderError("cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, html, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw RenderError("cannot rename the page into place: " + html.string());
-  }
-}
-
-void writeReport(const Report& r, const std::filesystem::path& html) { writeHtmlFile(reportHtml(r), html); }
+void writeReport(const Report& r, const std::filesystem::path& html) { writeTextAtomic(reportHtml(r), html); }
 
 }  // namespace silodem::render::detail

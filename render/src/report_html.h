@@ -32,7 +32,8 @@ struct ReportList {
   std::vector<std::string> items;
 };
 
-// A link to a file of the run, relative to the page, with what it holds.
+// A link to a file of the run, relative to the page, with what it holds (href empty: a line of
+// text about files, without a link).
 struct ReportLink {
   std::string href;
   std::string text;
@@ -58,7 +59,6 @@ std::string reportHtml(const Report& report);
 
 // Written atomically (temporary file, then rename). Throws RenderError when it cannot write.
 void writeReport(const Report& report, const std::filesystem::path& html);
-void writeHtmlFile(const std::string& text, const std::filesystem::path& html);
 
 std::string escapeHtml(const std::string& s);
 

@@ -7,6 +7,7 @@
 //   study_stress_figures.cpp    stress profiles with their fits, friction mobilisation
 //   study_series_figures.cpp    time series and displacement statistics of a run
 //   study_sweep_figures.cpp     headline numbers against the wall speed
+//   study_paraview_files.cpp    the snapshots as VTK XML files for ParaView (paraview_files.h)
 //   study_report.cpp            report.html
 // Render draws what the result says: fits, the best fit and the headline numbers come from
 // studies/, never computed here.
@@ -151,6 +152,15 @@ class StudyFigures : private FigureBook {
   // Apparent mass and saturation stress against the wall distance, mean and band per speed.
   void bandFigures();
 
+  // ---- ParaView files ----
+
+  // Every replica's packing and runs: a .vtp of grains, contacts and container a snapshot, and a
+  // .pvd a run.
+  void paraviewFiles();
+  // The three files of one snapshot; returns their names relative to snapshots/ (empty: none).
+  std::vector<std::string> snapshotVtk(const Snapshot& s, const std::map<int64_t, double>* startZ,
+                                       const std::map<int64_t, double>* stopZ);
+
   // ---- report ----
 
   std::vector<std::string> summarySentences() const;
@@ -165,6 +175,7 @@ class StudyFigures : private FigureBook {
   std::vector<std::pair<double, double>> bands_;
   std::vector<std::string> bandNames_;
   double cylinderRadius_ = kNaN;
+  std::vector<std::string> paraviewCollections_;  // the .pvd files written, relative to the folder
 };
 
 }  // namespace silodem::render::detail

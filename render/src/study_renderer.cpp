@@ -21,6 +21,7 @@ std::vector<fs::path> StudyFigures::run(const json& result) {
   const std::vector<const WallRunResult*> first = result_.runsOf(0);
   for (std::size_t i = 0; i < first.size(); ++i) runFigures(*first[i], i);
   sweepFigures();
+  if (opt_.paraview) paraviewFiles();
   if (result_.runs.empty() && result_.study != "pour") note("the result has no runs");
   if (opt_.report) writeTheReport();
   return written_;

@@ -206,18 +206,28 @@ void StudyFigures::writeTheReport() {
                         [](const ReportFigure& f) { return f.section == kSweepSection; });
 
   r.files.push_back({"result.json", "result.json", "every number of this page and more (SCHEMA.md)"});
+  for (const std::string& pvd : paraviewCollections_)
+    r.files.push_back({pvd, pvd, "a run for ParaView: grains, contacts and the container of every snapshot in time "
+                                 "order (README: ParaView)"});
   std::error_code ec;
   if (fs::is_directory(dir_ / "snapshots", ec)) {
     std::vector<std::string> csvs;
-    for (const auto& e : fs::directory_iterator(dir_ / "snapshots", ec))
-      if (e.path().extension() == ".csv") csvs.push_back(e.path().filename().string());
+    std::size_t contacts = 0, vtps = 0;
+    for (const auto& e : fs::directory_iterator(dir_ / "snapshots", ec)) {
+      const std::string name = e.path().filename().string();
+      if (e.path().extension() == ".vtp") ++vtps;
+      else if (name.size() > 13 && name.compare(name.size() - 13, 13, "_contacts.csv") == 0) ++contacts;
+      else if (e.path().extension() == ".csv") csvs.push_back(name);
+    }
     std::sort(csvs.begin(), csvs.end());
-    for (const std::string& c : csvs) r.files.push_back({"snapshots/" + c, "snapshots/" + c, "particles of a snapshot"});
+    for (const std::string& c : csvs)
+      r.files.push_back({"snapshots/" + c, "snapshots/" + c,
+                         "the grains of a snapshot (id, position, radius, velocities, stress tensor)"});
+    if (contacts > 0 || vtps > 0)
+      r.files.push_back({"", "", "beside them in snapshots/: " + std::to_string(contacts) +
+                                     " contact networks (<snapshot>_contacts.csv) and " + std::to_string(vtps) +
+                                     " VTK files (.vtp: grains, contacts, container)"});
   }
-  // ParaView's files, where the run wrote them.
-  for (const auto& e : fs::directory_iterator(dir_, ec))
-    if (e.path().extension() == ".pvd" || e.path().extension() == ".vtp")
-      r.files.push_back({e.path().filename().string(), e.path().filename().string(), "for ParaView"});
   if (fs::exists(dir_.parent_path() / "index.html", ec) || opt_.linkIndex)
     r.up = {"../index.html", "\u2191 all runs in this output folder", ""};
 

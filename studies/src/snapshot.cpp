@@ -1,11 +1,13 @@
 #include "silodem/studies/snapshot.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/fits.h"
+#include "silodem/studies/grain_stress.h"
 #include "silodem/studies/measurements.h"
 #include "silodem/studies/scene_setup.h"
 
@@ -41,17 +43,62 @@ FitResult fitResult(const ProfileFit& f) {
   return r;
 }
 
-void writeCsv(const ParticleArrays& p, const std::vector<double>& zInitial, const std::string& path) {
-  std::ostringstream s;
-  s.precision(9);
-  s << "id,x,y,z,radius,immobile,z_initial\n";
-  for (size_t i = 0; i < p.size(); ++i)
-    s << p.id[i] << ',' << p.pos[i].x << ',' << p.pos[i].y << ',' << p.pos[i].z << ',' << p.radius[i] << ','
-      << int(p.immobile[i]) << ',' << (i < zInitial.size() ? zInitial[i] : p.pos[i].z) << '\n';
-  writeFileAtomic(path, s.str());
+// One row a grain: where it is (9 digits, as displacements of 1e-3 d are measured from these),
+// what it is, how it moves and its stress tensor (6 digits). The header names every column;
+// readers find columns by name.
+void writeParticleCsv(const ParticleArrays& p, const std::vector<double>& zInitial,
+                      const std::vector<GrainStress>& stress, const std::string& path) {
+  std::string s = "id,x,y,z,radius,immobile,z_initial,vx,vy,vz,wx,wy,wz,s_xx,s_yy,s_zz,s_xy,s_xz,s_yz\n";
+  s.reserve(s.size() + p.size() * 220);
+  char row[512];
+  for (size_t i = 0; i < p.size(); ++i) {
+    const GrainStress& g = stress[i];
+    std::snprintf(row, sizeof row,
+                  "%lld,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                  static_cast<long long>(p.id[i]), p.pos[i].x, p.pos[i].y, p.pos[i].z, p.radius[i],
+                  int(p.immobile[i]), i < zInitial.size() ? zInitial[i] : p.pos[i].z, p.vel[i].x, p.vel[i].y,
+                  p.vel[i].z, p.omega[i].x, p.omega[i].y, p.omega[i].z, g.xx, g.yy, g.zz, g.xy, g.xz, g.yz);
+    s += row;
+  }
+  writeFileAtomic(path, s);
+}
+
+const char* kindName(ContactKind k) {
+  switch (k) {
+    case ContactKind::Pair: return "pair";
+    case ContactKind::SideWall: return "side-wall";
+    case ContactKind::Floor: return "floor";
+  }
+  return "unknown";
+}
+
+// One row a contact: the grains by id (-1 for a wall), the line it is drawn as (centre of i to
+// the partner's centre, or to the contact point on a wall), the force on i, its normal and
+// tangential sizes, the mobilisation zeta = F_t / (mu F_n) and the overlap.
+void writeContactCsv(const SnapshotView& v, const std::string& path) {
+  std::string s = "id_i,id_j,kind,x_i,y_i,z_i,x_j,y_j,z_j,fx,fy,fz,fn,ft,zeta,overlap\n";
+  s.reserve(s.size() + v.contacts.size() * 200);
+  char row[512];
+  for (const ContactRecord& c : v.contacts) {
+    const Vec3 a = v.pos[c.i], b = a - c.branch;
+    std::snprintf(row, sizeof row, "%lld,%lld,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                  static_cast<long long>(v.id[c.i]), c.j >= 0 ? static_cast<long long>(v.id[c.j]) : -1LL,
+                  kindName(c.kind), a.x, a.y, a.z, b.x, b.y, b.z, c.force.x, c.force.y, c.force.z, c.fn, c.ft,
+                  contactZeta(c, v.mu, v.muWall), c.overlap);
+    s += row;
+  }
+  writeFileAtomic(path, s);
 }
 
 }  // namespace
+
+std::string contactCsvPath(const std::string& particleCsv) {
+  const std::string stem =
+      particleCsv.size() > 4 && particleCsv.compare(particleCsv.size() - 4, 4, ".csv") == 0
+          ? particleCsv.substr(0, particleCsv.size() - 4)
+          : particleCsv;
+  return stem + "_contacts.csv";
+}
 
 Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double time, double wallDistance,
                       const StudyConfig& cfg, const std::vector<double>& zInitial, const std::string& csvPath,
@@ -81,7 +128,8 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
   ZetaOptions zo;
   zo.bins = cfg.measure.zeta_bins;
   const ZetaHistograms zh = zetaHistograms(v, top, h.z0, zo);
-  writeCsv(snap.particles, zInitial, csvPath);
+  writeParticleCsv(snap.particles, zInitial, grainStresses(v), csvPath);
+  writeContactCsv(v, contactCsvPath(csvPath));
   SnapshotResult& m = snap.measured;
   m.label = label;
   m.time = time;

@@ -2,7 +2,7 @@
 find_package(GTest REQUIRED)
 # The tests build a few VTK scenes of their own (sphere, black image, a context view).
 find_package(VTK 9 REQUIRED COMPONENTS
-  ChartsCore CommonCore FiltersSources InteractionStyle RenderingContextOpenGL2 RenderingCore
+  ChartsCore CommonCore FiltersSources InteractionStyle IOXML RenderingContextOpenGL2 RenderingCore
   RenderingOpenGL2 ViewsContext2D)
 if(NOT TARGET nlohmann_json::nlohmann_json)
   find_package(nlohmann_json 3 REQUIRED)  # the fixtures write result.json
@@ -12,6 +12,7 @@ add_executable(render_tests
   test_browser.cpp
   test_index.cpp
   test_offscreen.cpp
+  test_paraview.cpp
   test_particles.cpp
   test_plots.cpp
   test_study.cpp

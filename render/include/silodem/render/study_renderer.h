@@ -21,6 +21,9 @@ struct RenderStudyOptions {
   bool particles = true;          // particle renders, one per snapshot (the slowest figures)
   bool strips = true;             // all snapshots of a run side by side
   std::size_t maxStripPanels = 6; // a strip of a longer run picks this many, first and last kept
+  // Every snapshot as VTK XML files for ParaView beside its CSV (grains, contacts, container)
+  // and a .pvd a run (render/src/paraview_files.h).
+  bool paraview = true;
   bool report = true;             // report.html
   // The folder above keeps an index of its runs (output_index.h): the report links up to it.
   // Also linked, without this, where ../index.html exists.

@@ -19,9 +19,13 @@ struct Snapshot {
 
 // Measures the simulation's current state. `zInitial` (per particle, may be empty) goes to the
 // CSV; the CSV is written to runDir/csvName and named relative to the result folder as csvRel.
+// Beside it goes the snapshot's contact network, contactCsvPath(csvPath).
 Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double time, double wallDistance,
                       const StudyConfig& cfg, const std::vector<double>& zInitial, const std::string& csvPath,
                       const std::string& csvRel);
+
+// "snapshots/run0_stop.csv" -> "snapshots/run0_stop_contacts.csv".
+std::string contactCsvPath(const std::string& particleCsv);
 
 // Cheap measurements for the time series: height, apparent mass, saturation stress.
 struct SeriesPoint {

@@ -1,0 +1,48 @@
+#pragma once
+// Internal: a study's snapshots as VTK XML files that ParaView (or OVITO) opens, written with
+// VTK's own writers from the snapshot CSVs, beside them in snapshots/:
+//   <stem>.vtp            the grains: points with radius, id, immobile, category (band), z_initial,
+//                         delta-z since the run's start and since the wall stopped, velocity,
+//                         angular velocity and the stress tensor (virial over the grain's volume)
+//   <stem>_contacts.vtp   the contact network: a line a contact (centre to centre, or centre to
+//                         the contact point on a wall) with its force, F_n, F_t, zeta and kind
+//   <stem>_container.vtp  the side wall (a cylinder surface with rings that move with the wall)
+//                         and the floor, at the snapshot's wall position
+//   <run>.pvd             a run's snapshots in time order, the three files of each as parts
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "snapshot_csv.h"
+
+namespace silodem::render::detail {
+
+// The kind of a contact in the .vtp's "kind" array.
+enum class ContactKindCode : int { Pair = 0, SideWall = 1, Floor = 2, Unknown = -1 };
+ContactKindCode contactKindCode(const std::string& kind);
+
+struct ParticleVtkData {
+  const ParticleTable* table = nullptr;
+  std::vector<int> category;  // particle_figure.h: base, rest, band k
+  std::vector<double> dzStart, dzStop;  // d; NaN where the grain is not in that snapshot
+};
+
+struct ContainerShape {
+  double radius = 0, floorZ = 0, top = 0;  // d
+  double wallDistance = 0;                 // how far the wall has moved (d): the rings move with it
+  double ringSpacing = 2.0;                // d
+};
+
+// Each throws RenderError when the file cannot be written; each writes atomically.
+void writeParticleVtp(const ParticleVtkData& data, const std::filesystem::path& vtp);
+void writeContactVtp(const ContactTable& contacts, const std::filesystem::path& vtp);
+void writeContainerVtp(const ContainerShape& shape, const std::filesystem::path& vtp);
+
+struct PvdEntry {
+  double time = 0;  // tau
+  int part = 0;     // 0 grains, 1 contacts, 2 container
+  std::string file; // relative to the .pvd
+};
+void writePvd(const std::vector<PvdEntry>& entries, const std::filesystem::path& pvd);
+
+}  // namespace silodem::render::detail
