@@ -45,6 +45,7 @@ add_library(silodem_render STATIC
   src/report_html.cpp
   src/snapshot_csv.cpp
   src/study_figure_text.cpp
+  src/study_field_figures.cpp
   src/study_paraview_files.cpp
   src/study_particle_figures.cpp
   src/study_renderer.cpp

@@ -3,6 +3,7 @@
 # rest of studies/: render links this and nothing else of studies.
 add_library(silodem_results STATIC
   src/json_units.cpp
+  src/results/coarse_grained_result.cpp
   src/results/comparison.cpp
   src/results/number_text.cpp
   src/results/paper_comparison.cpp
@@ -22,6 +23,7 @@ add_library(silodem_studies
   src/scenes.cpp
   src/fits.cpp
   src/measurements.cpp
+  src/coarse_grain.cpp
   src/grain_stress.cpp
   src/atomic_file.cpp
   src/state_file.cpp

@@ -64,6 +64,9 @@ void expectSame(const StudyConfig& a, const StudyConfig& b) {
   EXPECT_EQ(ma.map_dz, mb.map_dz);
   EXPECT_EQ(ma.fit_top_exclude, mb.fit_top_exclude);
   EXPECT_EQ(ma.fit_base_exclude, mb.fit_base_exclude);
+  EXPECT_EQ(ma.cg_width, mb.cg_width);
+  EXPECT_EQ(ma.cg_spacing, mb.cg_spacing);
+  EXPECT_EQ(ma.cg_moving, mb.cg_moving);
   const SweepConfig &sa = a.sweep, &sb = b.sweep;
   EXPECT_EQ(sa.speeds, sb.speeds);
   EXPECT_EQ(sa.move_distance, sb.move_distance);
@@ -116,6 +119,9 @@ StudyConfig allChanged() {
   m.map_dz = 1.5;
   m.fit_top_exclude = 1;
   m.fit_base_exclude = 2.5;
+  m.cg_width = 0.75;
+  m.cg_spacing = 0.25;
+  m.cg_moving = true;
   SweepConfig& s = c.sweep;
   s.speeds = {-0.02, -1e-3};
   s.move_distance = 1.25;
@@ -209,8 +215,8 @@ TEST(ConfigJson, SchemaHasTheStructFieldNames) {
             (V{"base_height", "insert_gap", "insert_height", "n", "pour_rate", "radius",
                "release_speed", "replicas", "seed", "settle_max_time", "settle_threshold"}));
   EXPECT_EQ(keys(j["measure"]),
-            (V{"dz_bin", "dz_min_z", "dz_top_exclude", "fit_base_exclude", "fit_top_exclude",
-               "map_dr", "map_dz", "series_interval", "slab_thickness", "zeta_bins"}));
+            (V{"cg_moving", "cg_spacing", "cg_width", "dz_bin", "dz_min_z", "dz_top_exclude", "fit_base_exclude",
+               "fit_top_exclude", "map_dr", "map_dz", "series_interval", "slab_thickness", "zeta_bins"}));
   EXPECT_EQ(keys(j["sweep"]), (V{"move_distance", "move_time", "relax_max_time",
                                  "relax_threshold", "snapshot_distances", "speeds"}));
   EXPECT_EQ(j["model"]["law"], "hooke");

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "silodem/studies/coarse_grain.h"
 #include "silodem/studies/grain_stress.h"
 #include "silodem/studies/measurements.h"
 
@@ -708,4 +709,100 @@ TEST(GrainStress, ShearContactIsSymmetric) {
   EXPECT_NEAR(g[0].xz, 0.5 * 0.5 * (1.0 * 0.3) / volume, 1e-14);  // b = (0, 0, 1)
   EXPECT_NEAR(g[1].xz, g[0].xz, 1e-14);
   EXPECT_NEAR(g[0].zz, 0.5 * 2.0 / volume, 1e-14);
+}
+
+// ---- coarse-grained fields ---------------------------------------------------------------
+
+namespace {
+
+// The field integrated over the cross-section at row l, over pi R^2 (the ring areas 2 pi r dr).
+double crossSectionMean(const CoarseGrainedResult::Field& f, const CoarseGrainedResult& c, size_t l, double R) {
+  const double dr = c.r[1] - c.r[0];
+  double sum = 0;
+  for (size_t k = 0; k < c.r.size(); ++k) sum += f[l][k] * 2 * kPi * c.r[k] * dr;
+  return sum / (kPi * R * R);
+}
+
+}  // namespace
+
+TEST(CoarseGrain, TotalMassIsTheGrainsMass) {
+  Scene s;
+  buildLattice(s, 6, true);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (Vec3& p : s.pos) p = p + Vec3{jitter(rng), jitter(rng), jitter(rng)};
+  for (double w : {0.5, 1.0}) {
+    const CoarseGrainedResult c = coarseGrain(s.view(), {w, w / 2});
+    const double h = c.r[1] - c.r[0];
+    double mass = 0;
+    for (size_t l = 0; l < c.z.size(); ++l)
+      for (size_t k = 0; k < c.r.size(); ++k) mass += c.density[l][k] * 2 * kPi * c.r[k] * h * h;
+    EXPECT_NEAR(mass / (kM * s.pos.size()), 1.0, 1e-3) << "w " << w;
+  }
+}
+
+TEST(CoarseGrain, CrossSectionMeanOfSigmaZZIsTheSlabProfile) {
+  // w = 0.5 d within slabs of 1 d: the field averaged over the nodes of a slab and over the
+  // cross-section is the slab profile (the same virial, smoothed).
+  Scene s;
+  const int layers = 12;
+  buildLattice(s, layers, true);
+  const CoarseGrainedResult c = coarseGrain(s.view(), {0.5, 0.25});
+  const StressProfile p = stressProfile(s.view(), s.floorZ, s.floorZ + layers, {1.0});
+  for (size_t slab = 3; slab + 3 < static_cast<size_t>(layers); ++slab) {
+    double mean = 0;
+    int nodes = 0;
+    for (size_t l = 0; l < c.z.size(); ++l)
+      if (c.z[l] > s.floorZ + slab && c.z[l] < s.floorZ + slab + 1) {
+        mean += crossSectionMean(c.sigmaZZ, c, l, s.R);
+        ++nodes;
+      }
+    ASSERT_EQ(nodes, 4);
+    EXPECT_NEAR(mean / nodes, p.sigmaZZ[slab], 2e-3 * p.sigmaZZ[slab]) << "slab " << slab;
+  }
+}
+
+TEST(CoarseGrain, LatticeUnderItsWeightHasTheAnalyticStressAndDensity) {
+  // A simple cubic lattice (spacing d, mass m) carrying its weight on vertical contacts: inside
+  // it, sigma_zz at the centre of layer k is (grains above the centre) m g / d^2, sigma_rr and
+  // sigma_rz vanish, and the density is m / d^3. w = 1 d smooths the lattice's period out.
+  Scene s;
+  s.R = 8;
+  const int layers = 16;
+  buildLattice(s, layers, true);
+  const CoarseGrainedResult c = coarseGrain(s.view(), {1.0, 0.5});
+  for (int layer = 5; layer <= 10; ++layer) {
+    const double centre = s.floorZ + kA + layer;
+    // The two rows either side of the centre, at +-0.25 d: their mean is the value at the centre.
+    std::vector<size_t> rows;
+    for (size_t l = 0; l < c.z.size(); ++l)
+      if (std::fabs(std::fabs(c.z[l] - centre) - 0.25) < 1e-9) rows.push_back(l);
+    ASSERT_EQ(rows.size(), 2u) << layer;
+    for (size_t k = 0; c.r[k] < 3.0; ++k) {
+      auto at = [&](const CoarseGrainedResult::Field& f) { return 0.5 * (f[rows[0]][k] + f[rows[1]][k]); };
+      const double expected = (layers - layer - 0.5) * kM * kG;
+      EXPECT_NEAR(at(c.sigmaZZ), expected, 2e-3 * expected) << "layer " << layer << " r " << c.r[k];
+      EXPECT_NEAR(at(c.sigmaRR), 0.0, 1e-6);
+      EXPECT_NEAR(at(c.sigmaRZ), 0.0, 1e-6);
+      EXPECT_NEAR(at(c.density), kM, 2e-3);
+    }
+  }
+}
+
+TEST(CoarseGrain, ZetaIsTheMeanMobilisationWhereThereAreContacts) {
+  Scene s;
+  buildLattice(s, 6, true);
+  for (ContactRecord& c : s.contacts) c.ft = 0.25 * c.fn;  // zeta = 0.5 everywhere (mu = mu_w = 0.5)
+  const CoarseGrainedResult c = coarseGrain(s.view(), {1.0, 0.5});
+  size_t known = 0;
+  for (size_t l = 0; l < c.z.size(); ++l)
+    for (size_t k = 0; k < c.r.size(); ++k)
+      if (std::isfinite(c.zeta[l][k])) {
+        ++known;
+        EXPECT_NEAR(c.zeta[l][k], 0.5, 1e-5);
+      }
+  EXPECT_GT(known, c.r.size() * 4);
+  EXPECT_TRUE(std::isnan(c.zeta.back().back()));  // far above and outside the pile
+  EXPECT_THROW(coarseGrain(s.view(), {0.0, 0.5}), std::invalid_argument);
+  EXPECT_THROW(coarseGrain(s.view(), {1.0, -1.0}), std::invalid_argument);
 }

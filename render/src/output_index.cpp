@@ -57,7 +57,11 @@ void fromStudy(IndexEntry& e, const fs::path& dir, const json& j) {
                           pm(s[&studies::RunSummary::finalApparentMass], "") +
                           (kappa.count > 0 ? ", Janssen kappa " + pm(kappa, "") : ", no Janssen fit"));
   }
-  e.thumbnail = thumbnail(dir, {"sweep-saturation-series.png", "sweep-apparent-mass.png", "packing-stress.png"});
+  // The downward wall's story is the apparent mass; the upward one's the saturation stress.
+  if (r.study == "downward-sweep")
+    e.thumbnail = thumbnail(dir, {"sweep-apparent-mass.png", "sweep-saturation-series.png", "packing-stress.png"});
+  else
+    e.thumbnail = thumbnail(dir, {"sweep-saturation-series.png", "sweep-apparent-mass.png", "packing-stress.png"});
 }
 
 void fromTradeoff(IndexEntry& e, const fs::path& dir, const json& j) {

@@ -19,6 +19,8 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkTypeInt64Array.h>
+#include <vtkImageData.h>
+#include <vtkXMLImageDataWriter.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include "silodem/render/render_error.h"
@@ -77,9 +79,10 @@ vtkSmartPointer<vtkTypeInt64Array> ids(const char* name, const std::vector<int64
 
 // Binary, zlib-compressed, appended: the smallest files ParaView reads fast. Written under a
 // temporary name and renamed, so that a reader never sees half a file.
-void write(vtkPolyData* data, const fs::path& vtp) {
+template <class Writer, class Data>
+void write(Data* data, const fs::path& vtp) {
   const fs::path tmp = vtp.parent_path() / ("." + vtp.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  auto w = make<vtkXMLPolyDataWriter>();
+  auto w = make<Writer>();
   w->SetFileName(tmp.string().c_str());
   w->SetInputData(data);
   w->SetDataModeToAppended();
@@ -136,7 +139,7 @@ void writeParticleVtp(const ParticleVtkData& d, const fs::path& vtp) {
   }
   if (t.stress[0].size() == n) pd->AddArray(tuples<6>("stress", t.stress, {"xx", "yy", "zz", "xy", "xz", "yz"}));
   pd->SetActiveScalars("radius");
-  write(poly, vtp);
+  write<vtkXMLPolyDataWriter>(poly.GetPointer(), vtp);
 }
 
 void writeContactVtp(const ContactTable& c, const fs::path& vtp) {
@@ -166,7 +169,7 @@ void writeContactVtp(const ContactTable& c, const fs::path& vtp) {
   cd->AddArray(scalars("zeta", c.zeta));
   cd->AddArray(scalars("overlap", c.overlap));
   cd->SetActiveScalars("fn");
-  write(poly, vtp);
+  write<vtkXMLPolyDataWriter>(poly.GetPointer(), vtp);
 }
 
 void writeContainerVtp(const ContainerShape& s, const fs::path& vtp) {
@@ -217,7 +220,27 @@ void writeContainerVtp(const ContainerShape& s, const fs::path& vtp) {
   wall->SetName("wall_distance");
   wall->InsertNextValue(s.wallDistance);
   poly->GetFieldData()->AddArray(wall);
-  write(poly, vtp);
+  write<vtkXMLPolyDataWriter>(poly.GetPointer(), vtp);
+}
+
+void writeFieldsVti(const studies::CoarseGrainedResult& c, const fs::path& vti) {
+  if (c.r.size() < 2 || c.z.size() < 2) throw RenderError("the coarse-grained grid has fewer than 2 x 2 nodes");
+  auto image = make<vtkImageData>();
+  image->SetDimensions(static_cast<int>(c.r.size()), static_cast<int>(c.z.size()), 1);
+  image->SetOrigin(c.r.front(), c.z.front(), 0.0);
+  image->SetSpacing(c.r[1] - c.r[0], c.z[1] - c.z[0], 1.0);
+  const std::pair<const char*, const studies::CoarseGrainedResult::Field*> fields[] = {
+      {"density", &c.density},         {"sigma_zz", &c.sigmaZZ}, {"sigma_rr", &c.sigmaRR},
+      {"sigma_thetatheta", &c.sigmaThetaTheta}, {"sigma_rz", &c.sigmaRZ}, {"zeta", &c.zeta}};
+  for (const auto& [name, field] : fields) {
+    std::vector<double> flat;  // x (r) fastest, as VTK orders an image's points
+    flat.reserve(c.r.size() * c.z.size());
+    for (const auto& row : *field) flat.insert(flat.end(), row.begin(), row.end());
+    if (flat.size() != c.r.size() * c.z.size()) throw RenderError(std::string("the field ") + name + " is not one value a node");
+    image->GetPointData()->AddArray(scalars(name, flat));
+  }
+  image->GetPointData()->SetActiveScalars("sigma_zz");
+  write<vtkXMLImageDataWriter>(image.GetPointer(), vti);
 }
 
 void writePvd(const std::vector<PvdEntry>& entries, const fs::path& pvd) {

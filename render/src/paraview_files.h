@@ -8,11 +8,14 @@
 //                         the contact point on a wall) with its force, F_n, F_t, zeta and kind
 //   <stem>_container.vtp  the side wall (a cylinder surface with rings that move with the wall)
 //                         and the floor, at the snapshot's wall position
-//   <run>.pvd             a run's snapshots in time order, the three files of each as parts
+//   <stem>_fields.vti     the coarse-grained fields where the snapshot has them: an image on the
+//                         (r, z) grid (x = r, y = z) with density, the stresses and zeta
+//   <run>.pvd             a run's snapshots in time order, the files of each as parts
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "silodem/studies/results/coarse_grained_result.h"
 #include "snapshot_csv.h"
 
 namespace silodem::render::detail {
@@ -38,9 +41,11 @@ void writeParticleVtp(const ParticleVtkData& data, const std::filesystem::path& 
 void writeContactVtp(const ContactTable& contacts, const std::filesystem::path& vtp);
 void writeContainerVtp(const ContainerShape& shape, const std::filesystem::path& vtp);
 
+void writeFieldsVti(const studies::CoarseGrainedResult& fields, const std::filesystem::path& vti);
+
 struct PvdEntry {
   double time = 0;  // tau
-  int part = 0;     // 0 grains, 1 contacts, 2 container
+  int part = 0;     // 0 grains, 1 contacts, 2 container, 3 fields
   std::string file; // relative to the .pvd
 };
 void writePvd(const std::vector<PvdEntry>& entries, const std::filesystem::path& pvd);

@@ -7,6 +7,7 @@
 //   study_stress_figures.cpp    stress profiles with their fits, friction mobilisation
 //   study_series_figures.cpp    time series and displacement statistics of a run
 //   study_sweep_figures.cpp     headline numbers against the wall speed
+//   study_field_figures.cpp     coarse-grained fields as (r, z) maps
 //   study_paraview_files.cpp    the snapshots as VTK XML files for ParaView (paraview_files.h)
 //   study_report.cpp            report.html
 // Render draws what the result says: fits, the best fit and the headline numbers come from
@@ -22,6 +23,7 @@
 #include "figure_book.h"
 #include "report_html.h"
 #include "silodem/render/colour.h"
+#include "silodem/render/image_map_figure.h"
 #include "silodem/render/line_plot_figure.h"
 #include "silodem/render/offscreen_context.h"
 #include "silodem/render/particle_figure.h"
@@ -149,6 +151,13 @@ class StudyFigures : private FigureBook {
                            const std::string& section);
 
   void sweepFigures();
+
+  // ---- coarse-grained fields ----
+
+  void fieldFigures(const WallRunResult& r, const std::string& prefix, const std::string& name, const std::string& section);
+  void fieldMap(const Snapshot& s, const studies::CoarseGrainedResult::Field& f, const std::string& file,
+                const std::string& title, const std::string& bar, MapColours colours, const std::string& caption,
+                const std::string& section);
   // Apparent mass and saturation stress against the wall distance, mean and band per speed.
   void bandFigures();
 
@@ -157,7 +166,8 @@ class StudyFigures : private FigureBook {
   // Every replica's packing and runs: a .vtp of grains, contacts and container a snapshot, and a
   // .pvd a run.
   void paraviewFiles();
-  // The three files of one snapshot; returns their names relative to snapshots/ (empty: none).
+  // The files of one snapshot (grains, contacts, container, fields) by part, names relative to
+  // snapshots/ ("" for a part it lacks); empty when none could be written.
   std::vector<std::string> snapshotVtk(const Snapshot& s, const std::map<int64_t, double>* startZ,
                                        const std::map<int64_t, double>* stopZ);
 

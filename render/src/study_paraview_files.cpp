@@ -76,6 +76,13 @@ std::vector<std::string> StudyFigures::snapshotVtk(const Snapshot& s, const std:
       writeContainerVtp(shape, folder / (stem + "_container.vtp"));
       files.push_back(stem + "_container.vtp");
       written_.push_back(folder / files.back());
+    } else {
+      files.push_back("");
+    }
+    if (!s.coarseGrained.empty()) {
+      writeFieldsVti(s.coarseGrained, folder / (stem + "_fields.vti"));
+      files.push_back(stem + "_fields.vti");
+      written_.push_back(folder / files.back());
     }
   } catch (const std::exception& e) {
     note("ParaView files of snapshot '" + s.label + "' (" + stem + ") not written: " + e.what());

@@ -31,6 +31,10 @@ void StudyFigures::packingFigures(const Snapshot& s) {
   const std::string section = "Initial packing";
   particleFigures({&s}, "packing-", "Initial packing", "Initial packing", section);
   stressFigure({&s}, "packing-stress.png", "Vertical stress, initial packing", section);
+  if (!s.coarseGrained.empty())
+    fieldMap(s, s.coarseGrained.sigmaZZ, "packing-cg-szz.png", "Vertical stress, initial packing",
+             kSigmaZZ + " (" + kStressUnit + ")", MapColours::Sequential,
+             "The vertical stress " + kSigmaZZ + " of the poured packing as a field.", section);
   if (hasZeta(s)) zetaFigure(s, "packing-zeta.png", "Friction mobilisation, initial packing", section);
 }
 
@@ -45,6 +49,7 @@ void StudyFigures::runFigures(const WallRunResult& r, std::size_t index) {
   stressFigure(snaps, prefix + "stress.png", "Vertical stress, " + name, section);
   seriesFigures(r, prefix, name, section);
   for (const DisplacementResult& d : r.displacements) displacementFigures(d, prefix, name, section);
+  fieldFigures(r, prefix, name, section);
 
   std::vector<std::string> wanted = opt_.zetaSnapshots;
   if (wanted.empty()) {

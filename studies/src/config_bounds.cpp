@@ -155,6 +155,23 @@ void boundMeasure(const StudyConfig& c) {
                           " (kMaxMapCells, config_bounds.h)");
 }
 
+void boundCoarseGraining(const StudyConfig& c) {
+  const MeasureConfig& m = c.measure;
+  if (!(m.cg_width > 0)) return;
+  const bool tradeoff = c.study == "tradeoff";
+  const int n = tradeoff ? c.tradeoff.n : c.packing.n;
+  const double radius = tradeoff ? c.tradeoff.radius : c.packing.radius;
+  const Extent e = extentOf(n, radius, c.packing);
+  // The grid reaches 4 w beyond the wall, the floor and the top (coarse_grain.h).
+  const double span = 8 * m.cg_width;
+  const double nodes = std::ceil((radius + span / 2) / m.cg_spacing) * std::ceil((e.reachHeight + span) / m.cg_spacing);
+  if (nodes > kMaxMapCells)
+    throw ConfigError("measure.cg_spacing", valueText(m.cg_spacing),
+                      ">= " + limitUp(m.cg_spacing * std::sqrt(nodes / kMaxMapCells)),
+                      "the coarse-grained grid would have " + steps(nodes) + " nodes, beyond the bound of " +
+                          limitDown(kMaxMapCells) + " (kMaxMapCells, config_bounds.h)");
+}
+
 void boundTradeoff(const StudyConfig& c) {
   const TradeoffConfig& t = c.tradeoff;
   int largest = t.n;
@@ -178,6 +195,7 @@ void validateResources(const StudyConfig& c) {
   boundScene("packing.n", c.packing.n, "packing.radius", c.packing.radius, c.packing);
   boundPour(c);
   boundMeasure(c);
+  boundCoarseGraining(c);
   if (c.study == "tradeoff") boundTradeoff(c);
   else boundSweep(c);
 }

@@ -127,6 +127,13 @@ const std::vector<ConfigField> kFields = {
      kStudyAll, "depth below the top left out of the stress-profile fits"},
     {"measure.fit_base_exclude", [](StudyConfig& c) -> FieldRef { return &c.measure.fit_base_exclude; }, "d",
      ge(0), kStudyAll, "height above the base left out of the stress-profile fits"},
+    {"measure.cg_width", [](StudyConfig& c) -> FieldRef { return &c.measure.cg_width; }, "d", ge(0), kStudyAll,
+     "width w of the Gaussian that coarse-grains the packing, start, stop and relaxed snapshots into (r, z) fields "
+     "of density, stress and zeta; 0: none"},
+    {"measure.cg_spacing", [](StudyConfig& c) -> FieldRef { return &c.measure.cg_spacing; }, "d", gt(0), kStudyAll,
+     "grid step in r and z of the coarse-grained fields"},
+    {"measure.cg_moving", [](StudyConfig& c) -> FieldRef { return &c.measure.cg_moving; }, "", {}, kWallStudies,
+     "also coarse-grain the snapshots taken while the wall moves (sweep.snapshot_distances)"},
 
     // ---- sweep: the wall movements of the two sweeps, each speed from the same packing
     {"sweep.speeds", [](StudyConfig& c) -> FieldRef { return &c.sweep.speeds; }, "d/tau", anyFinite(), kSweeps,

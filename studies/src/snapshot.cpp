@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "silodem/studies/atomic_file.h"
+#include "silodem/studies/coarse_grain.h"
 #include "silodem/studies/fits.h"
 #include "silodem/studies/grain_stress.h"
 #include "silodem/studies/measurements.h"
@@ -156,6 +157,16 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
   const ZetaRegions& zr = zh.regions;
   m.zeta = {zh.binEdges,        zh.bulk,       zh.wall,       zh.wallTop, zh.coulombBulk, zh.coulombWall,
             zh.coulombWallTop, regionResult(zr.bulk), zr.wallZMin, zr.wallZMax, zr.wallTopZMin};
+  // The continuum fields of the snapshots the figures and the questions about them need; the
+  // moving ones are many and change little from one to the next.
+  const bool coarseGrained = label == "packing" || label == "start" || label == "stop" || label == "relaxed" ||
+                             (cfg.measure.cg_moving && label.rfind("moving-", 0) == 0);
+  if (cfg.measure.cg_width > 0 && coarseGrained) {
+    CoarseGrainOptions cg;
+    cg.width = cfg.measure.cg_width;
+    cg.spacing = cfg.measure.cg_spacing;
+    m.coarseGrained = coarseGrain(v, cg);
+  }
   const Observables o = sim.observe();
   m.kineticEnergyPerParticle = o.mobileCount ? (o.kineticTranslational + o.kineticRotational) / o.mobileCount : 0.0;
   m.maxOverlap = o.maxOverlap;

@@ -13,8 +13,11 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkImageData.h>
+#include <vtkXMLImageDataReader.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include "silodem/render/image_check.h"
 #include "silodem/render/particle_figure.h"
 #include "silodem/render/study_renderer.h"
 #include "study_fixture.h"
@@ -135,4 +138,76 @@ TEST(ParaView, EverySnapshotReadsBackWithItsArraysAndEachRunPlaysInTimeOrder) {
   EXPECT_EQ(times.back(), 110.0);
   EXPECT_TRUE(fs::is_regular_file(dir.path() / "snapshots/run1.pvd"));
   EXPECT_NE(slurp(dir.path() / "report.html").find("href=\"snapshots/run0.pvd\""), std::string::npos);
+}
+
+namespace {
+
+// A small coarse-grained result: 3 rings by 4 heights, sigma_zz = 10 z + r (+ `extra` at the
+// bottom row), zeta 0.5 but NaN at the top row.
+silodem::studies::CoarseGrainedResult fields(double extra) {
+  silodem::studies::CoarseGrainedResult c;
+  c.kernel = "gaussian";
+  c.width = 1.0;
+  c.cutoff = 4.0;
+  c.r = {0.25, 0.75, 1.25};
+  c.z = {0.25, 0.75, 1.25, 1.75};
+  auto field = [&](auto f) {
+    silodem::studies::CoarseGrainedResult::Field out;
+    for (double z : c.z) {
+      out.emplace_back();
+      for (double r : c.r) out.back().push_back(f(r, z));
+    }
+    return out;
+  };
+  c.density = field([](double, double) { return 0.6; });
+  c.sigmaZZ = field([&](double r, double z) { return 10 * z + r + (z < 0.5 ? extra : 0.0); });
+  c.sigmaRR = field([](double, double z) { return 4 * z; });
+  c.sigmaThetaTheta = field([](double, double z) { return 3 * z; });
+  c.sigmaRZ = field([](double r, double) { return -r; });
+  c.zeta = field([](double, double z) { return z > 1.5 ? std::nan("") : 0.5; });
+  return c;
+}
+
+}  // namespace
+
+TEST(ParaView, CoarseGrainedFieldsBecomeAnImageAndMaps) {
+  TempDir dir("paraview-fields");
+  silodem::studies::StudyResult result = fixture::study(dir.path());
+  result.packings[0].snapshot.coarseGrained = fields(0.0);
+  result.runs[0].snapshots[0].coarseGrained = fields(0.0);  // start
+  result.runs[0].snapshots[1].coarseGrained = fields(5.0);  // stop: 5 more at the bottom
+  fixture::write(dir.path(), result);
+  RenderStudyOptions opt;
+  opt.particles = false;
+  const auto files = renderStudy(dir.path(), opt);
+
+  auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
+  reader->SetFileName((dir.path() / "snapshots/run0-stop_fields.vti").string().c_str());
+  reader->Update();
+  vtkImageData* image = reader->GetOutput();
+  int dims[3];
+  image->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 3);
+  EXPECT_EQ(dims[1], 4);
+  vtkPointData* pd = image->GetPointData();
+  for (const char* name : {"density", "sigma_zz", "sigma_rr", "sigma_thetatheta", "sigma_rz", "zeta"})
+    ASSERT_NE(pd->GetArray(name), nullptr) << name;
+  // Point (k, l) is k + 3 l: r fastest.
+  EXPECT_DOUBLE_EQ(pd->GetArray("sigma_zz")->GetTuple1(1 + 3 * 2), 10 * 1.25 + 0.75);
+  EXPECT_DOUBLE_EQ(pd->GetArray("sigma_zz")->GetTuple1(0), 10 * 0.25 + 0.25 + 5.0);
+  EXPECT_TRUE(std::isnan(pd->GetArray("zeta")->GetTuple1(2 + 3 * 3)));
+  double origin[3], spacing[3];
+  image->GetOrigin(origin);
+  image->GetSpacing(spacing);
+  EXPECT_DOUBLE_EQ(origin[0], 0.25);
+  EXPECT_DOUBLE_EQ(spacing[1], 0.5);
+  EXPECT_NE(slurp(dir.path() / "snapshots/run0.pvd").find("part=\"3\" file=\"run0-stop_fields.vti\""), std::string::npos);
+
+  for (const char* png : {"packing-cg-szz.png", "run0-v_s_p1e-2-cg-szz-start.png", "run0-v_s_p1e-2-cg-dszz-stop.png",
+                          "run0-v_s_p1e-2-cg-zeta-stop.png"}) {
+    ASSERT_TRUE(fs::is_regular_file(dir.path() / "figures" / png)) << png;
+    EXPECT_FALSE(inspectPng(dir.path() / "figures" / png).uniform) << png;
+  }
+  // No relaxed fields were given: no map of them, and no note of a failure either.
+  EXPECT_FALSE(fs::exists(dir.path() / "figures/run0-v_s_p1e-2-cg-dszz-relaxed.png"));
 }

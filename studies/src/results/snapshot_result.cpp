@@ -137,6 +137,7 @@ json toJson(const SnapshotResult& s) {
                  {"wall_top", {{"z_min", quantity(z.wallTopZMin, "d")}}}}}};
   j["kinetic_energy_per_particle"] = quantity(s.kineticEnergyPerParticle, "mgd");
   j["max_overlap"] = quantity(s.maxOverlap, "d");
+  if (!s.coarseGrained.empty()) j["coarse_grained"] = toJson(s.coarseGrained);
   return j;
 }
 
@@ -198,6 +199,9 @@ SnapshotResult snapshotFromJson(const json& j) {
   });
   s.kineticEnergyPerParticle = readQuantity(j, "kinetic_energy_per_particle");
   s.maxOverlap = readQuantity(j, "max_overlap");
+  // Optional: only some snapshots are coarse-grained, and older results have none.
+  if (j.contains("coarse_grained"))
+    s.coarseGrained = readingPart("coarse_grained", [&] { return coarseGrainedFromJson(j.at("coarse_grained")); });
   return s;
 }
 

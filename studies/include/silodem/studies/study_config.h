@@ -47,6 +47,11 @@ struct MeasureConfig {
   double map_dr = 0.5, map_dz = 2; // d, bins of the (r, z) delta-z map
   double fit_top_exclude = 0;      // d of depth excluded at the top from the fits
   double fit_base_exclude = 3;     // d above the base excluded from the fits
+  // Coarse-grained continuum fields (coarse_grain.h) of the packing, start, stop and relaxed
+  // snapshots: the Gaussian's width (0: none) and the (r, z) grid's step.
+  double cg_width = 1;             // d
+  double cg_spacing = 0.5;         // d
+  bool cg_moving = false;          // also the snapshots taken while the wall moves
 };
 
 // One family of wall movements: each speed starts from the same packing.

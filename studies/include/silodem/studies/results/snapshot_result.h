@@ -10,9 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-namespace silodem::studies {
+#include "silodem/studies/results/coarse_grained_result.h"
+#include "silodem/studies/results/no_value.h"
 
-inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+namespace silodem::studies {
 
 // A stress-profile fit (fits.h): when !ok only the model and the reason are kept.
 struct FitResult {
@@ -70,6 +71,9 @@ struct SnapshotResult {
   std::string bestFit;  // bestFitModel() of the three
   ZetaResult zeta;
   double kineticEnergyPerParticle = kNoValue, maxOverlap = kNoValue;
+  // Absent (empty) where the study does not coarse-grain this snapshot, and in results written
+  // before the fields existed.
+  CoarseGrainedResult coarseGrained;
 };
 
 nlohmann::json toJson(const FitResult& f);
