@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -95,6 +97,24 @@ int runSavings(const BenchOptions& o) {
     if (s.contacts().empty()) std::fprintf(stderr, "?");
   });
   const double stepsPerSample = cfg.measure.series_interval / frictional.config.dt;
+  // A whole snapshot as a run takes it (measurements, fits, the grain and contact CSVs), with and
+  // without its coarse-grained fields, written to a temporary folder.
+  char folder[] = "/tmp/silodem-bench-snapshot-XXXXXX";
+  const bool haveFolder = ::mkdtemp(folder) != nullptr;
+  double snapshotSeconds = -1, coarseGrainedSnapshotSeconds = -1;
+  if (haveFolder) {
+    const std::string csv = std::string(folder) + "/start.csv";
+    studies::StudyConfig plain = cfg, grained = cfg;
+    plain.measure.cg_width = 0;
+    snapshotSeconds = secondsPerCall(frictional, 3, [&](const Simulation& s) {
+      studies::takeSnapshot(s, "start", 0, 0, plain, {}, csv, "start.csv");
+    });
+    coarseGrainedSnapshotSeconds = secondsPerCall(frictional, 3, [&](const Simulation& s) {
+      studies::takeSnapshot(s, "start", 0, 0, grained, {}, csv, "start.csv");
+    });
+    std::error_code ec;
+    std::filesystem::remove_all(folder, ec);
+  }
 
   nlohmann::json out;
   out["steps"] = o.steps;
@@ -122,7 +142,11 @@ int runSavings(const BenchOptions& o) {
       {"series_overhead_at_interval", seriesSeconds / stepSeconds / stepsPerSample},
       {"series_interval_steps", stepsPerSample},
       {"contacts_seconds", contactsSeconds},
-      {"contacts_in_steps", contactsSeconds / stepSeconds}};
+      {"contacts_in_steps", contactsSeconds / stepSeconds},
+      {"snapshot_seconds", snapshotSeconds},
+      {"coarse_grained_snapshot_seconds", coarseGrainedSnapshotSeconds},
+      {"coarse_graining_width", cfg.measure.cg_width},
+      {"coarse_graining_spacing", cfg.measure.cg_spacing}};
   if (o.json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -143,6 +167,12 @@ int runSavings(const BenchOptions& o) {
               100 * seriesSeconds / stepSeconds / stepsPerSample);
   std::printf("  the contact list of a snapshot (stress profiles, mobilisation) costs %.2f steps, once a snapshot\n",
               contactsSeconds / stepSeconds);
+  if (snapshotSeconds > 0)
+    std::printf("  a whole snapshot (measurements, fits, grain and contact CSVs) costs %.3g ms = %.0f steps; its\n"
+                "    coarse-grained fields (w = %g d, grid %g d) add %.3g ms = %.0f steps; snapshots only, never per step\n",
+                1e3 * snapshotSeconds, snapshotSeconds / stepSeconds, cfg.measure.cg_width, cfg.measure.cg_spacing,
+                1e3 * (coarseGrainedSnapshotSeconds - snapshotSeconds),
+                (coarseGrainedSnapshotSeconds - snapshotSeconds) / stepSeconds);
   return 0;
 }
 
