@@ -20,6 +20,8 @@ target_compile_definitions(test_config PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURC
 silodem_test(test_stability test_stability.cpp)
 silodem_test(test_study test_study.cpp)
 silodem_test(test_tradeoff test_tradeoff.cpp)
+# The engine against LAMMPS (lmp) on the same scene and contact model.
+silodem_test(test_lammps test_lammps.cpp)
 target_compile_definitions(test_study PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Runs the silodem binary from outside (exit codes, checkpoints, resume).
 silodem_test(test_cli test_cli.cpp)

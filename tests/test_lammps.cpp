@@ -1,0 +1,187 @@
+// silodem against an independent implementation of the same contact model: LAMMPS's
+// gran/hooke/history pair style and wall/gran fixes (Debian's `lammps`, which build.sh
+// installs). A small scene of 49 grains, pressed together, against the floor and the side
+// wall, with random velocities and spins so that the tangential springs load and slip, is
+// stepped by both codes from the same state; after the steps every grain's position, force and
+// torque must agree to round-off. Without `lmp` the test says so and is skipped.
+//
+// What this found: a grain added in contact (Simulation::addParticle) starts with its weight as
+// its force, so silodem's first half kick leaves its contacts out, where LAMMPS computes the
+// forces before the first step. The studies never add a grain in contact (the pour inserts
+// them apart, the base grains are fixed), so no study is affected; the trajectory check below
+// starts silodem from LAMMPS's setup forces (`run 0`) to compare the steps themselves.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "silodem/engine/simulation.h"
+
+namespace fs = std::filesystem;
+using namespace silodem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Grain {
+  Vec3 pos, vel, omega;
+};
+
+// Seven stacked layers of a centre grain and a ring of six, each 0.999 d from its neighbours,
+// so that every contact overlaps by 1e-3 d (less the jitter), the bottom layer presses on the
+// floor and the rings on the side wall.
+std::vector<Grain> scene(double& radius) {
+  const double a = 0.5, spacing = 0.999;
+  radius = spacing + a - 5e-4;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-2e-4, 2e-4), v(-0.05, 0.05), w(-0.5, 0.5);
+  std::vector<Grain> g;
+  for (int layer = 0; layer < 7; ++layer) {
+    const double z = a - 5e-4 + spacing * layer;
+    for (int k = -1; k < 6; ++k) {
+      Vec3 p{0, 0, z};
+      if (k >= 0) p = {spacing * std::cos(kPi / 3 * k), spacing * std::sin(kPi / 3 * k), z};
+      g.push_back({{p.x + jitter(rng), p.y + jitter(rng), p.z + jitter(rng)}, {v(rng), v(rng), v(rng)},
+                   {w(rng), w(rng), w(rng)}});
+    }
+  }
+  return g;
+}
+
+std::string number(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+struct Dumped {
+  Vec3 pos, force, torque;
+};
+
+// The LAMMPS dump "id x y z fx fy fz tqx tqy tqz", by id.
+std::map<int, Dumped> readDump(const fs::path& file) {
+  std::ifstream in(file);
+  std::map<int, Dumped> out;
+  std::string line;
+  bool atoms = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      atoms = true;
+      continue;
+    }
+    if (!atoms || line.empty()) continue;
+    std::istringstream s(line);
+    int id;
+    Dumped d;
+    s >> id >> d.pos.x >> d.pos.y >> d.pos.z >> d.force.x >> d.force.y >> d.force.z >> d.torque.x >> d.torque.y >>
+        d.torque.z;
+    if (s) out[id] = d;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Lammps, ASheardSceneHasTheSameForcesAndTorquesAsInLammps) {
+  if (std::system("command -v lmp >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "lmp not found (Debian's lammps, installed by build.sh): silodem was not checked against LAMMPS";
+  std::random_device rd;
+  const fs::path dir = fs::temp_directory_path() / ("silodem-lammps-" + std::to_string(rd()));
+  fs::create_directories(dir);
+
+  double radius = 0;
+  const std::vector<Grain> grains = scene(radius);
+  SceneConfig c;
+  c.cylinderRadius = radius;
+  c.hasFloor = true;
+  c.floorZ = 0;
+  const ContactParams& m = c.contact;
+  const double mass = 1.0, a = 0.5;
+  Simulation sim(c);
+  for (const Grain& g : grains) sim.addParticle(g.pos, a, mass, false, g.vel, g.omega);
+
+  // The same state as a LAMMPS data file: type 1 grains of diameter 1 and the density of mass 1.
+  {
+    std::ofstream f(dir / "scene.data");
+    f << "silodem force cross-check\n\n" << grains.size() << " atoms\n1 atom types\n\n"
+      << "-3 3 xlo xhi\n-3 3 ylo yhi\n-1 12 zlo zhi\n\nAtoms # sphere\n\n";
+    const double density = mass / (kPi / 6.0);
+    for (size_t i = 0; i < grains.size(); ++i)
+      f << i + 1 << " 1 1 " << number(density) << " " << number(grains[i].pos.x) << " " << number(grains[i].pos.y)
+        << " " << number(grains[i].pos.z) << "\n";
+    f << "\nVelocities\n\n";
+    for (size_t i = 0; i < grains.size(); ++i)
+      f << i + 1 << " " << number(grains[i].vel.x) << " " << number(grains[i].vel.y) << " " << number(grains[i].vel.z)
+        << " " << number(grains[i].omega.x) << " " << number(grains[i].omega.y) << " " << number(grains[i].omega.z)
+        << "\n";
+  }
+  const int steps = 400;
+  const std::string law = number(m.kn) + " " + number(m.kt) + " " + number(m.gamma_n) + " " + number(m.gamma_t) + " " +
+                          number(m.mu) + " 0";
+  const std::string wallLaw = number(m.kn) + " " + number(m.kt) + " " + number(m.gamma_n) + " " +
+                              number(m.gamma_t) + " " + number(m.mu_wall) + " 0";
+  {
+    std::ofstream f(dir / "in.check");
+    f << "units lj\natom_style sphere\ndimension 3\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
+      << "read_data scene.data\nneighbor " << number(c.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
+      << "pair_style gran/hooke/history " << law << "\npair_coeff * *\ntimestep " << number(c.dt) << "\n"
+      << "fix integrate all nve/sphere\nfix g all gravity 1.0 vector 0 0 -1\n"
+      << "fix floor all wall/gran hooke/history " << wallLaw << " zplane 0.0 NULL\n"
+      << "fix side all wall/gran hooke/history " << wallLaw << " zcylinder " << number(radius) << "\n"
+      << "thermo 100\nrun 0\n"
+      << "write_dump all custom setup.dump id x y z fx fy fz tqx tqy tqz modify format float %.17g\n"
+      << "run " << steps << "\n"
+      << "write_dump all custom forces.dump id x y z fx fy fz tqx tqy tqz modify format float %.17g\n";
+  }
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 lmp -in in.check -log log.lammps -screen none";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "lmp failed; see " << (dir / "log.lammps");
+  const std::map<int, Dumped> setup = readDump(dir / "setup.dump");
+  const std::map<int, Dumped> lmp = readDump(dir / "forces.dump");
+  ASSERT_EQ(setup.size(), grains.size());
+  ASSERT_EQ(lmp.size(), grains.size());
+
+  // The steps from the same forces: LAMMPS's setup forces in silodem's state.
+  EngineState state = sim.saveState();
+  for (size_t i = 0; i < grains.size(); ++i) {
+    state.particles.force[i] = setup.at(static_cast<int>(i) + 1).force;
+    state.particles.torque[i] = setup.at(static_cast<int>(i) + 1).torque;
+  }
+  sim.loadState(state);
+  ASSERT_TRUE(sim.step(steps));
+  const ParticleArrays& p = sim.particles();
+  double fScale = 0, tScale = 0, slipping = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    fScale = std::max(fScale, norm(p.force[i]));
+    tScale = std::max(tScale, norm(p.torque[i]));
+  }
+  for (const ContactRecord& ct : sim.contacts()) slipping += ct.ft >= 0.999 * (ct.j < 0 ? m.mu_wall : m.mu) * ct.fn;
+  // The scene must test what it is for: loaded contacts, torques, some at the Coulomb limit.
+  EXPECT_GT(fScale, 10.0);
+  EXPECT_GT(tScale, 0.1);
+  EXPECT_GT(slipping, 0);
+  double dPos = 0, dForce = 0, dTorque = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Dumped& d = lmp.at(static_cast<int>(i) + 1);
+    dPos = std::max(dPos, norm(p.pos[i] - d.pos));
+    dForce = std::max(dForce, norm(p.force[i] - d.force));
+    dTorque = std::max(dTorque, norm(p.torque[i] - d.torque));
+  }
+  std::printf("after %d steps: max |dx| = %.3g d, max |dF| / max |F| = %.3g, max |dT| / max |T| = %.3g; "
+              "%g contacts at the Coulomb limit\n", steps, dPos, dForce / fScale, dTorque / tScale, slipping);
+  // Round-off only: the two codes sum forces in different orders, a relative 1e-16 a step that
+  // the stiff contacts grow over the steps.
+  EXPECT_LT(dPos, 1e-12);
+  EXPECT_LT(dForce, 1e-9 * fScale);
+  EXPECT_LT(dTorque, 1e-9 * tScale);
+  std::error_code ec;
+  if (!HasFailure()) fs::remove_all(dir, ec);
+}
