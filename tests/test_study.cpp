@@ -158,14 +158,15 @@ TEST_F(TinySweeps, UpwardWallLowersTheApparentMass) {
   ASSERT_TRUE(contacts.good()) << contactCsvPath(csv);
   std::getline(contacts, header);
   EXPECT_EQ(header, "id_i,id_j,kind,x_i,y_i,z_i,x_j,y_j,z_j,fx,fy,fz,fn,ft,zeta,overlap");
-  std::size_t rows = 0, pairs = 0, walls = 0;
+  std::size_t rows = 0, pairs = 0, walls = 0, bases = 0;
   for (std::string line; std::getline(contacts, line); ++rows) {
     std::stringstream cells(line);
     std::vector<std::string> c;
     for (std::string cell; std::getline(cells, cell, ',');) c.push_back(cell);
     ASSERT_EQ(c.size(), 16u) << line;
-    if (c[2] == "pair") {
+    if (c[2] == "pair" || c[2] == "base") {
       ++pairs;
+      bases += c[2] == "base";
       EXPECT_GE(std::stoll(c[1]), 0) << line;
     } else {
       ++walls;
@@ -176,6 +177,7 @@ TEST_F(TinySweeps, UpwardWallLowersTheApparentMass) {
   }
   EXPECT_GT(pairs, nGrains);  // a settled pile: more than one contact a grain
   EXPECT_GT(walls, 10u);
+  EXPECT_GT(bases, 10u);  // the base carries the pile through these
   EXPECT_EQ(rows, pairs + walls);
 }
 

@@ -107,6 +107,7 @@ ContactKindCode contactKindCode(const std::string& kind) {
   if (kind == "pair") return ContactKindCode::Pair;
   if (kind == "side-wall") return ContactKindCode::SideWall;
   if (kind == "floor") return ContactKindCode::Floor;
+  if (kind == "base") return ContactKindCode::Base;
   return ContactKindCode::Unknown;
 }
 
@@ -162,7 +163,7 @@ void writeContactVtp(const ContactTable& c, const fs::path& vtp) {
   vtkCellData* cd = poly->GetCellData();
   cd->AddArray(ids("id_i", c.idI));
   cd->AddArray(ids("id_j", c.idJ));
-  cd->AddArray(integers("kind", kind));  // 0 pair, 1 side wall, 2 floor
+  cd->AddArray(integers("kind", kind));  // 0 pair, 1 side wall, 2 floor, 3 a pair with a base grain
   cd->AddArray(tuples<3>("force", c.force, {"x", "y", "z"}));
   cd->AddArray(scalars("fn", c.fn));
   cd->AddArray(scalars("ft", c.ft));

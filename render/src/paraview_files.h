@@ -21,7 +21,7 @@
 namespace silodem::render::detail {
 
 // The kind of a contact in the .vtp's "kind" array.
-enum class ContactKindCode : int { Pair = 0, SideWall = 1, Floor = 2, Unknown = -1 };
+enum class ContactKindCode : int { Pair = 0, SideWall = 1, Floor = 2, Base = 3, Unknown = -1 };
 ContactKindCode contactKindCode(const std::string& kind);
 
 struct ParticleVtkData {

@@ -64,9 +64,11 @@ void writeParticleCsv(const ParticleArrays& p, const std::vector<double>& zIniti
   writeFileAtomic(path, s);
 }
 
-const char* kindName(ContactKind k) {
+// "base" is a pair with a grain of the fixed base: the contacts through which the base carries
+// the pile, told apart from the pairs of two mobile grains.
+const char* kindName(ContactKind k, bool withBase) {
   switch (k) {
-    case ContactKind::Pair: return "pair";
+    case ContactKind::Pair: return withBase ? "base" : "pair";
     case ContactKind::SideWall: return "side-wall";
     case ContactKind::Floor: return "floor";
   }
@@ -84,7 +86,7 @@ void writeContactCsv(const SnapshotView& v, const std::string& path) {
     const Vec3 a = v.pos[c.i], b = a - c.branch;
     std::snprintf(row, sizeof row, "%lld,%lld,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n",
                   static_cast<long long>(v.id[c.i]), c.j >= 0 ? static_cast<long long>(v.id[c.j]) : -1LL,
-                  kindName(c.kind), a.x, a.y, a.z, b.x, b.y, b.z, c.force.x, c.force.y, c.force.z, c.fn, c.ft,
+                  kindName(c.kind, c.j >= 0 && (v.immobile[c.i] || v.immobile[c.j])), a.x, a.y, a.z, b.x, b.y, b.z, c.force.x, c.force.y, c.force.z, c.fn, c.ft,
                   contactZeta(c, v.mu, v.muWall), c.overlap);
     s += row;
   }

@@ -52,7 +52,8 @@ void writeContacts(const fs::path& csv) {
   o << "id_i,id_j,kind,x_i,y_i,z_i,x_j,y_j,z_j,fx,fy,fz,fn,ft,zeta,overlap\n"
     << "11,10,pair,0.5,0,2,0,0,1,0,0,3,3,0.5,0.333333,0.001\n"
     << "10,-1,floor,0,0,1,0,0,0.5,0,0,4,4,0,0,0.002\n"
-    << "12,-1,side-wall,1,0,3,1.5,0,3,-1,0,0,1,0,nan,0.0005\n";
+    << "12,-1,side-wall,1,0,3,1.5,0,3,-1,0,0,1,0,nan,0.0005\n"
+    << "10,13,base,0,0,1,0,0.5,1.5,0,0,2,2,0.1,0.1,0.001\n";
 }
 
 }  // namespace
@@ -94,11 +95,12 @@ TEST(ParaView, EverySnapshotReadsBackWithItsArraysAndEachRunPlaysInTimeOrder) {
   EXPECT_EQ(pd->GetArray("category")->GetTuple1(2), particle_category::kFirstBand);
 
   const vtkSmartPointer<vtkPolyData> contacts = readVtp(dir.path() / "snapshots/run0-stop_contacts.vtp");
-  ASSERT_EQ(contacts->GetNumberOfLines(), 3);
+  ASSERT_EQ(contacts->GetNumberOfLines(), 4);
   vtkCellData* cd = contacts->GetCellData();
   EXPECT_EQ(cd->GetArray("kind")->GetTuple1(0), 0);
   EXPECT_EQ(cd->GetArray("kind")->GetTuple1(1), 2);
   EXPECT_EQ(cd->GetArray("kind")->GetTuple1(2), 1);
+  EXPECT_EQ(cd->GetArray("kind")->GetTuple1(3), 3);
   EXPECT_DOUBLE_EQ(cd->GetArray("fn")->GetTuple1(1), 4.0);
   EXPECT_NEAR(cd->GetArray("zeta")->GetTuple1(0), 1.0 / 3.0, 1e-6);
   EXPECT_TRUE(std::isnan(cd->GetArray("zeta")->GetTuple1(2)));
