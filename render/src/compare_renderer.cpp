@@ -34,7 +34,10 @@ class CompareFigures : private detail::FigureBook {
  public:
   CompareFigures(const fs::path& out, const Comparison& c, const std::vector<StudyResult>& results,
                  const std::function<void(const std::string&)>& log)
-      : FigureBook(out / "figures", log), out_(out), c_(c), results_(results) {}
+      : FigureBook(out / "figures", log), out_(out), c_(c), results_(results) {
+    // The results by their folders' own names: the arguments may be absolute paths of this machine.
+    for (const std::string& n : c.names) names_.push_back(detail::folderName(n));
+  }
 
   std::vector<fs::path> run() {
     std::error_code ec;
@@ -60,7 +63,7 @@ class CompareFigures : private detail::FigureBook {
       for (const studies::SpeedSummary& s : results_[k].speeds) speeds.push_back(&s);
       std::sort(speeds.begin(), speeds.end(),
                 [](auto* a, auto* b) { return std::abs(a->wallVelocity) < std::abs(b->wallVelocity); });
-      Curve c{c_.names[k], {}, {}, colourOf(k), k == 0 ? LineStyle::Solid : LineStyle::Dashed, Marker::Circle};
+      Curve c{names_[k], {}, {}, colourOf(k), k == 0 ? LineStyle::Solid : LineStyle::Dashed, Marker::Circle};
       // Each result a little to the side on the log axis, so that its bars do not hide another's.
       const double shift = std::pow(1.04, static_cast<double>(k) - 0.5 * static_cast<double>(results_.size() - 1));
       for (const auto* s : speeds) {
@@ -97,7 +100,7 @@ class CompareFigures : private detail::FigureBook {
       for (std::size_t m = 0; m < results_[k].speeds.size() && m < results_[k].bands.size(); ++m)
         if (results_[k].speeds[m].wallVelocity == s.wallVelocity) {
           const studies::SeriesBand& b = results_[k].bands[m];
-          Curve c{c_.names[k], b.wallDistance, b.apparentMassMean, colourOf(k)};
+          Curve c{names_[k], b.wallDistance, b.apparentMassMean, colourOf(k)};
           c.yErr = b.apparentMassSem;
           c.errorBand = true;
           curves.push_back(std::move(c));
@@ -129,7 +132,7 @@ class CompareFigures : private detail::FigureBook {
         s = &r.packings.front().snapshot;
       }
       if (!s) continue;
-      Curve c{c_.names[k], {}, {}, colourOf(k), LineStyle::Solid, Marker::Circle};
+      Curve c{names_[k], {}, {}, colourOf(k), LineStyle::Solid, Marker::Circle};
       for (std::size_t i = 0; i < s->stress.z.size(); ++i) {
         c.x.push_back(s->height - s->stress.z[i]);
         c.y.push_back(s->stress.sigmaZZ[i]);
@@ -164,10 +167,10 @@ class CompareFigures : private detail::FigureBook {
     if (fs::exists(out_.parent_path() / "index.html", ec)) r.up = {"../index.html", "\u2191 all runs in this output folder", ""};
     if (fs::exists(out_ / "compare.json", ec)) r.files.push_back({"compare.json", "compare.json", "the comparison's numbers"});
     for (std::size_t k = 0; k < c_.names.size(); ++k)
-      r.facts.push_back({"result " + std::to_string(k + 1), c_.names[k] + " (" + std::to_string(results_[k].replicas) +
+      r.facts.push_back({"result " + std::to_string(k + 1), names_[k] + " (" + std::to_string(results_[k].replicas) +
                                                                 (results_[k].replicas == 1 ? " replica)" : " replicas)")});
     detail::ReportTable cfg{"Config differences", {"field"}, {}, "The config fields whose values differ between the results."};
-    for (const std::string& n : c_.names) cfg.header.push_back(n);
+    for (const std::string& n : names_) cfg.header.push_back(n);
     for (const studies::ConfigDifference& d : c_.config) {
       std::vector<std::string> row{d.key};
       for (const nlohmann::json& v : d.values) row.push_back(v.is_null() ? "(absent)" : v.dump());
@@ -177,10 +180,10 @@ class CompareFigures : private detail::FigureBook {
     detail::ReportTable t{"Headline numbers",
                           {"group", "number", "unit"},
                           {},
-                          "Values: mean \u00b1 one standard error over the replicas. Differences from " + c_.names[0] +
+                          "Values: mean \u00b1 one standard error over the replicas. Differences from " + names_[0] +
                               ", with z = difference / combined standard error in brackets; * marks |z| > 2."};
     for (std::size_t k = 0; k < c_.names.size(); ++k) {
-      t.header.push_back(c_.names[k]);
+      t.header.push_back(names_[k]);
       if (k > 0) t.header.push_back("difference (z)");
     }
     for (const ComparedNumber& n : c_.numbers) {
@@ -209,6 +212,7 @@ class CompareFigures : private detail::FigureBook {
   fs::path out_;
   const Comparison& c_;
   const std::vector<StudyResult>& results_;
+  std::vector<std::string> names_;
 };
 
 }  // namespace

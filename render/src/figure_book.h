@@ -36,8 +36,9 @@ class FigureBook {
   }
 
   // A piece skipped: on the page's notes, and told to the log.
+  // The page says it without the machine's paths; the log keeps them.
   void note(const std::string& what) {
-    report_.notes.push_back(what);
+    report_.notes.push_back(withoutFolder(what, figures_.parent_path()));
     if (log_) log_(what);
   }
 

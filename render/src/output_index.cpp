@@ -86,7 +86,7 @@ void fromComparison(IndexEntry& e, const fs::path& dir, const json& j) {
   std::string names;
   if (j.is_object() && j.contains("results") && j["results"].is_array())
     for (const json& n : j["results"])
-      if (n.is_string()) names += (names.empty() ? "" : ", ") + n.get<std::string>();
+      if (n.is_string()) names += (names.empty() ? "" : ", ") + detail::folderName(n.get<std::string>());
   e.headlines.push_back("compares " + (names.empty() ? std::string("(none named)") : names));
   std::size_t beyond = 0, all = 0;
   if (j.is_object() && j.contains("numbers") && j["numbers"].is_array())
@@ -120,11 +120,7 @@ std::vector<IndexEntry> indexEntries(const fs::path& folder) {
       else fromStudy(e, dir, j);
     } catch (const std::exception& ex) {
       // The reason without the machine's paths: the index is shared with the folder.
-      std::string why = ex.what();
-      for (const std::string& prefix : {fs::absolute(folder).lexically_normal().string(), folder.string()})
-        for (std::size_t at = why.find(prefix + "/"); !prefix.empty() && at != std::string::npos; at = why.find(prefix + "/"))
-          why.erase(at, prefix.size() + 1);
-      e.status = "not readable: " + why;
+      e.status = "not readable: " + detail::withoutFolder(ex.what(), folder);
       e.readable = false;
       e.headlines.clear();
     }
@@ -168,14 +164,15 @@ fs::path writeOutputIndex(const fs::path& folder) {
   for (const IndexEntry& e : entries) {
     o << "<tr><td>";
     if (e.page.empty()) o << escapeHtml(e.folder) << "<br>(no page yet: silodem render " << escapeHtml(e.folder) << ")";
-    else o << "<a href=\"" << escapeHtml(e.page) << "\">" << escapeHtml(e.folder) << "</a>";
+    else o << "<a href=\"" << escapeHtml(detail::urlPath(e.page)) << "\">" << escapeHtml(e.folder) << "</a>";
     o << "</td><td>" << escapeHtml(e.kind) << (e.preset.empty() ? "" : "<br>" + escapeHtml(e.preset))
       << "<br>" << escapeHtml(e.status) << "</td><td>" << escapeHtml(e.date) << "</td><td><ul>";
     for (const std::string& h : e.headlines) o << "<li>" << escapeHtml(h) << "</li>";
     o << "</ul></td><td>";
     if (!e.thumbnail.empty()) {
       const std::string target = e.page.empty() ? e.thumbnail : e.page;
-      o << "<a href=\"" << escapeHtml(target) << "\"><img src=\"" << escapeHtml(e.thumbnail) << "\" alt=\""
+      o << "<a href=\"" << escapeHtml(detail::urlPath(target)) << "\"><img src=\"" << escapeHtml(detail::urlPath(e.thumbnail))
+        << "\" alt=\""
         << escapeHtml(e.folder) << "\"></a>";
     }
     o << "</td></tr>\n";

@@ -32,6 +32,34 @@ std::string folderName(const std::filesystem::path& dir) {
   return whole.filename().string();
 }
 
+std::string withoutFolder(std::string text, const std::filesystem::path& dir) {
+  const std::string forms[] = {std::filesystem::absolute(dir).lexically_normal().string(),
+                               dir.lexically_normal().string(), dir.string()};
+  for (std::string prefix : forms) {
+    while (!prefix.empty() && prefix.back() == '/') prefix.pop_back();
+    if (prefix.empty() || prefix == ".") continue;
+    prefix += '/';
+    for (std::size_t at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at))
+      text.erase(at, prefix.size());
+  }
+  return text;
+}
+
+std::string urlPath(const std::string& path) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : path) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~' || c == '/') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
 std::string whenText(const std::string& iso) {
   if (iso.size() == 20 && iso[10] == 'T' && iso.back() == 'Z') return iso.substr(0, 10) + " " + iso.substr(11, 8) + " UTC";
   return iso;
@@ -147,8 +175,8 @@ std::string reportHtml(const Report& r) {
     for (const auto& f : r.figures) {
       if (f.section != section) continue;
       ++number;
-      body << "<figure id=\"fig" << number << "\">\n<a href=\"" << escapeHtml(f.file) << "\"><img src=\""
-           << escapeHtml(f.file) << "\" alt=\"Figure " << number << ": " << escapeHtml(f.file)
+      body << "<figure id=\"fig" << number << "\">\n<a href=\"" << escapeHtml(urlPath(f.file)) << "\"><img src=\""
+           << escapeHtml(urlPath(f.file)) << "\" alt=\"Figure " << number << ": " << escapeHtml(f.file)
            << "\" loading=\"lazy\"></a>\n<figcaption><b>Figure " << number << ".</b> " << escapeHtml(f.caption)
            << "</figcaption>\n</figure>\n";
     }
@@ -160,7 +188,7 @@ std::string reportHtml(const Report& r) {
         body << "<li>" << escapeHtml(l.what) << "</li>\n";
         continue;
       }
-      body << "<li><a href=\"" << escapeHtml(l.href) << "\">" << escapeHtml(l.text) << "</a>"
+      body << "<li><a href=\"" << escapeHtml(urlPath(l.href)) << "\">" << escapeHtml(l.text) << "</a>"
            << (l.what.empty() ? "" : ": " + escapeHtml(l.what)) << "</li>\n";
     }
     body << "</ul>\n";
@@ -180,7 +208,7 @@ std::string reportHtml(const Report& r) {
     << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" << escapeHtml(r.title)
     << "</title>\n<style>" << pageStyle() << "</style>\n</head>\n<body>\n";
   if (!r.up.href.empty())
-    o << "<p class=\"up\"><a href=\"" << escapeHtml(r.up.href) << "\">" << escapeHtml(r.up.text) << "</a></p>\n";
+    o << "<p class=\"up\"><a href=\"" << escapeHtml(urlPath(r.up.href)) << "\">" << escapeHtml(r.up.text) << "</a></p>\n";
   o << "<h1>" << escapeHtml(r.title) << "</h1>\n";
   if (!r.subtitle.empty()) o << "<p class=\"subtitle\">" << escapeHtml(r.subtitle) << "</p>\n";
   o << h.toc() << body.str() << "</body>\n</html>\n";

@@ -66,6 +66,14 @@ std::string escapeHtml(const std::string& s);
 // shared, so they never show the machine's absolute paths.
 std::string folderName(const std::filesystem::path& dir);
 
+// `text` (a message that may name files) with every mention of `dir`'s path, as given and as an
+// absolute path, made relative to it: messages on a shared page name no machine paths.
+std::string withoutFolder(std::string text, const std::filesystem::path& dir);
+
+// A relative path for an href: each character outside the unreserved set and '/' percent-encoded,
+// so that a folder named with '#', '%', '?' or a space still links.
+std::string urlPath(const std::string& path);
+
 // "2026-12-16T20:45:06Z" (result.json's times) as "2026-12-16 20:45:06 UTC"; other text as it is.
 std::string whenText(const std::string& iso);
 

@@ -62,7 +62,12 @@ void StudyFigures::fieldMap(const Snapshot& s, const Field& f, const std::string
   const double radius = std::isfinite(cylinderRadius_) ? cylinderRadius_ : c.r.back();
   const double low = std::isfinite(s.baseTop) ? s.baseTop - 1.0 : c.z.front();
   const double high = std::isfinite(s.height) ? s.height + 1.0 : c.z.back();
-  const GridMap m = mapOf(c, windowOf(c, radius, low, high), f);
+  const Window w = windowOf(c, radius, low, high);
+  if (w.k1 == 0 || w.l1 == w.l0) {
+    note(file + " not drawn: the coarse-grained grid has no node inside the wall and the pile");
+    return;
+  }
+  const GridMap m = mapOf(c, w, f);
   ImageMapOptions o;
   o.frame.title = title;
   o.frame.xLabel = "r (d)";

@@ -28,10 +28,15 @@ std::vector<double> dzSince(const ParticleTable& t, const std::map<int64_t, doub
 }
 
 // The particle file of a snapshot: as the result names it, else under snapshots/ by its name.
+// A name that leaves the folder (absolute, or with "..") is taken by its file name only: the
+// files written beside it must stay in the run folder.
 fs::path csvOf(const fs::path& dir, const Snapshot& s) {
-  fs::path p = dir / s.particlesFile;
+  const fs::path named(s.particlesFile);
+  bool leaves = named.is_absolute();
+  for (const fs::path& part : named) leaves = leaves || part == "..";
+  fs::path p = dir / named;
   std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) p = dir / "snapshots" / fs::path(s.particlesFile).filename();
+  if (leaves || !fs::is_regular_file(p, ec)) p = dir / "snapshots" / named.filename();
   return p;
 }
 

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <functional>
 #include <tuple>
 
@@ -88,9 +87,11 @@ std::vector<std::string> StudyFigures::summarySentences() const {
       agrees += p.verdict == "agrees";
       differs += p.verdict == "differs";
     }
-    out.push_back("Against the paper: " + std::to_string(agrees) + " of " + std::to_string(result_.paper.rows.size()) +
-                  " claims agree and " + std::to_string(differs) + " differ beyond the uncertainty; the others " +
-                  "cannot be compared at this scale (the table below says why for each).");
+    const std::size_t others = result_.paper.rows.size() - agrees - differs;
+    out.push_back("Against the paper: of " + std::to_string(result_.paper.rows.size()) + " claims, " +
+                  std::to_string(agrees) + " agree and " + std::to_string(differs) + " differ" +
+                  (others ? "; " + std::to_string(others) + " are not comparable here" : std::string()) +
+                  " (the table below gives the reason of each verdict).");
   }
   return out;
 }
@@ -215,7 +216,7 @@ void StudyFigures::writeTheReport() {
     std::size_t contacts = 0, vtps = 0;
     for (const auto& e : fs::directory_iterator(dir_ / "snapshots", ec)) {
       const std::string name = e.path().filename().string();
-      if (e.path().extension() == ".vtp") ++vtps;
+      if (e.path().extension() == ".vtp" || e.path().extension() == ".vti") ++vtps;
       else if (name.size() > 13 && name.compare(name.size() - 13, 13, "_contacts.csv") == 0) ++contacts;
       else if (e.path().extension() == ".csv") csvs.push_back(name);
     }
@@ -226,7 +227,7 @@ void StudyFigures::writeTheReport() {
     if (contacts > 0 || vtps > 0)
       r.files.push_back({"", "", "beside them in snapshots/: " + std::to_string(contacts) +
                                      " contact networks (<snapshot>_contacts.csv) and " + std::to_string(vtps) +
-                                     " VTK files (.vtp: grains, contacts, container)"});
+                                     " VTK files (.vtp: grains, contacts, container; .vti: coarse-grained fields)"});
   }
   if (fs::exists(dir_.parent_path() / "index.html", ec) || opt_.linkIndex)
     r.up = {"../index.html", "\u2191 all runs in this output folder", ""};

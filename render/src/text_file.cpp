@@ -11,12 +11,16 @@ namespace silodem::render::detail {
 
 void writeTextAtomic(const std::string& text, const std::filesystem::path& file) {
   const auto tmp = file.parent_path() / ("." + file.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  std::error_code ec;
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
-    if (!out) throw RenderError("cannot write " + tmp.string());
+    out.close();  // a failure to flush the last buffer shows only here
+    if (out.fail()) {
+      std::filesystem::remove(tmp, ec);
+      throw RenderError("cannot write " + tmp.string());
+    }
   }
-  std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);

@@ -12,7 +12,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// exp(-x) I_0(x) for x >= 0 (Abramowitz and Stegun 9.8.1 and 9.8.2, relative error below 2e-7):
+// exp(-x) I_0(x) for x >= 0 (Abramowitz and Stegun 9.8.1 and 9.8.2: errors below 1.6e-7 and
+// 1.9e-7 of I_0 and of sqrt(x) exp(-x) I_0, a relative 5e-7 at most):
 // the azimuthal average of a Gaussian over a ring, without the overflow of I_0 alone.
 double scaledBesselI0(double x) {
   if (x < 3.75) {
@@ -66,7 +67,9 @@ class Grid {
       zHigh = std::max(zHigh, s.pos[i].z + s.radius[i]);
     }
     nr_ = static_cast<size_t>(std::ceil((s.cylinderRadius + cut_) / h_));
-    z0_ = zLow - cut_;
+    // Anchored at the floor, reaching below it by whole steps: every snapshot of a run then has
+    // the same nodes, whatever the lowest grain does, so fields can be subtracted node by node.
+    z0_ = s.floorZ - cut_ - h_ * std::ceil(std::max(0.0, s.floorZ - zLow) / h_);
     nz_ = static_cast<size_t>(std::ceil((zHigh + cut_ - z0_) / h_));
     if (static_cast<double>(nr_) * static_cast<double>(nz_) > 4e6)
       throw std::invalid_argument("coarse-graining grid of " + std::to_string(nr_) + " x " + std::to_string(nz_) +

@@ -157,11 +157,9 @@ void boundMeasure(const StudyConfig& c) {
 
 void boundCoarseGraining(const StudyConfig& c) {
   const MeasureConfig& m = c.measure;
-  if (!(m.cg_width > 0)) return;
-  const bool tradeoff = c.study == "tradeoff";
-  const int n = tradeoff ? c.tradeoff.n : c.packing.n;
-  const double radius = tradeoff ? c.tradeoff.radius : c.packing.radius;
-  const Extent e = extentOf(n, radius, c.packing);
+  if (!(m.cg_width > 0) || c.study == "tradeoff") return;  // the tradeoff coarse-grains nothing
+  const Extent e = extentOf(c.packing.n, c.packing.radius, c.packing);
+  const double radius = c.packing.radius;
   // The grid reaches 4 w beyond the wall, the floor and the top (coarse_grain.h).
   const double span = 8 * m.cg_width;
   const double nodes = std::ceil((radius + span / 2) / m.cg_spacing) * std::ceil((e.reachHeight + span) / m.cg_spacing);

@@ -163,7 +163,8 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
   // moving ones are many and change little from one to the next.
   const bool coarseGrained = label == "packing" || label == "start" || label == "stop" || label == "relaxed" ||
                              (cfg.measure.cg_moving && label.rfind("moving-", 0) == 0);
-  if (cfg.measure.cg_width > 0 && coarseGrained) {
+  // The tradeoff times its runs and keeps no fields: it does not pay for them.
+  if (cfg.measure.cg_width > 0 && coarseGrained && cfg.study != "tradeoff") {
     CoarseGrainOptions cg;
     cg.width = cfg.measure.cg_width;
     cg.spacing = cfg.measure.cg_spacing;

@@ -18,8 +18,8 @@ namespace silodem::studies {
 struct CoarseGrainOptions {
   double width = 1.0;    // w, d
   double spacing = 0.5;  // grid step in r and z, d
-  // Sources farther than cutoffWidths * w from a node in the (r, z) plane are left out: the
-  // Gaussian's weight beyond 4 w is 3e-4 of the whole.
+  // Sources farther than cutoffWidths * w from a node in the (r, z) plane are left out, without
+  // renormalising: beyond 4 w lies 3e-4 of the weight of a source off the axis, 1.1e-3 on it.
   double cutoffWidths = 4.0;
 };
 
