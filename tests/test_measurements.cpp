@@ -806,3 +806,65 @@ TEST(CoarseGrain, ZetaIsTheMeanMobilisationWhereThereAreContacts) {
   EXPECT_THROW(coarseGrain(s.view(), {0.0, 0.5}), std::invalid_argument);
   EXPECT_THROW(coarseGrain(s.view(), {1.0, -1.0}), std::invalid_argument);
 }
+
+namespace {
+
+// The field summed over the whole grid, each node with its ring's volume 2 pi r h^2: a
+// contact's share is its virial b F (the branch integral of a normalised kernel), a grain's
+// kinetic share m v v, less the weight beyond the cut-off (at most 1.1e-3).
+double gridTotal(const CoarseGrainedResult::Field& f, const CoarseGrainedResult& c) {
+  const double h = c.r[1] - c.r[0];
+  double sum = 0;
+  for (size_t l = 0; l < c.z.size(); ++l)
+    for (size_t k = 0; k < c.r.size(); ++k) sum += f[l][k] * 2 * kPi * c.r[k] * h * h;
+  return sum;
+}
+
+}  // namespace
+
+TEST(CoarseGrain, EachPartLandsInItsCylindricalComponent) {
+  const double f = 3.0;
+  {
+    // A radial pair on the x axis, 3 and 4 d out: all of its virial is sigma_rr.
+    Scene s;
+    s.R = 6;
+    const int i = s.add({4, 0, 5}), j = s.add({3, 0, 5});
+    s.pair(i, j, {f, 0, 0});
+    const CoarseGrainedResult c = coarseGrain(s.view(), {1.0, 0.25});
+    EXPECT_NEAR(gridTotal(c.sigmaRR, c), f, 2e-3 * f);
+    EXPECT_NEAR(gridTotal(c.sigmaThetaTheta, c), 0.0, 1e-9);
+    EXPECT_NEAR(gridTotal(c.sigmaZZ, c), 0.0, 1e-9);
+  }
+  {
+    // An azimuthal pair across the x axis at x = 3: mostly sigma_thetatheta; the branch's ends
+    // lie 9.5 degrees off the azimuth, so a little is radial.
+    Scene s;
+    s.R = 6;
+    const int i = s.add({3, 0.5, 5}), j = s.add({3, -0.5, 5});
+    s.pair(i, j, {0, f, 0});
+    const CoarseGrainedResult c = coarseGrain(s.view(), {1.0, 0.25});
+    const double tt = gridTotal(c.sigmaThetaTheta, c), rr = gridTotal(c.sigmaRR, c);
+    EXPECT_NEAR(tt + rr, f, 2e-3 * f);  // the horizontal trace is frame-free
+    EXPECT_GT(tt, 0.98 * f);
+    EXPECT_LT(rr, 0.02 * f);
+  }
+  {
+    // A pair tilted 45 degrees in the r-z plane: half its virial in each of rr, zz and rz.
+    Scene s;
+    s.R = 6;
+    const int i = s.add({3 + std::sqrt(0.5), 0, 5 + std::sqrt(0.5)}), j = s.add({3, 0, 5});
+    s.pair(i, j, {f * std::sqrt(0.5), 0, f * std::sqrt(0.5)});
+    const CoarseGrainedResult c = coarseGrain(s.view(), {1.0, 0.25});
+    for (const auto* field : {&c.sigmaRR, &c.sigmaZZ, &c.sigmaRZ}) EXPECT_NEAR(gridTotal(*field, c), f / 2, 2e-3 * f);
+  }
+  {
+    // One grain falling at v: its kinetic part m v^2 is sigma_zz alone.
+    Scene s;
+    s.R = 6;
+    s.add({2, 1, 5}, false, {0, 0, -0.4});
+    const CoarseGrainedResult c = coarseGrain(s.view(), {1.0, 0.25});
+    EXPECT_NEAR(gridTotal(c.sigmaZZ, c), kM * 0.16, 2e-3 * 0.16);
+    EXPECT_NEAR(gridTotal(c.sigmaRR, c), 0.0, 1e-12);
+    EXPECT_NEAR(gridTotal(c.density, c), kM, 2e-3);
+  }
+}

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 #include "json_schema_check.h"
@@ -153,7 +154,14 @@ TEST_F(TinySweeps, UpwardWallLowersTheApparentMass) {
   std::getline(grains, header);
   EXPECT_EQ(header, "id,x,y,z,radius,immobile,z_initial,vx,vy,vz,wx,wy,wz,s_xx,s_yy,s_zz,s_xy,s_xz,s_yz");
   std::size_t nGrains = 0;
-  for (std::string line; std::getline(grains, line);) ++nGrains;
+  std::map<long long, bool> fixed;  // by id
+  for (std::string line; std::getline(grains, line); ++nGrains) {
+    std::stringstream cells(line);
+    std::vector<std::string> c;
+    for (std::string cell; std::getline(cells, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 19u) << line;
+    fixed[std::stoll(c[0])] = c[5] == "1";
+  }
   std::ifstream contacts(contactCsvPath(csv));
   ASSERT_TRUE(contacts.good()) << contactCsvPath(csv);
   std::getline(contacts, header);
@@ -167,7 +175,9 @@ TEST_F(TinySweeps, UpwardWallLowersTheApparentMass) {
     if (c[2] == "pair" || c[2] == "base") {
       ++pairs;
       bases += c[2] == "base";
-      EXPECT_GE(std::stoll(c[1]), 0) << line;
+      ASSERT_TRUE(fixed.count(std::stoll(c[0])) && fixed.count(std::stoll(c[1]))) << line;
+      // A base contact has a fixed grain at one end; a pair none.
+      EXPECT_EQ(fixed[std::stoll(c[0])] || fixed[std::stoll(c[1])], c[2] == "base") << line;
     } else {
       ++walls;
       EXPECT_EQ(c[1], "-1") << line;
@@ -178,7 +188,7 @@ TEST_F(TinySweeps, UpwardWallLowersTheApparentMass) {
   EXPECT_GT(pairs, nGrains);  // a settled pile: more than one contact a grain
   EXPECT_GT(walls, 10u);
   EXPECT_GT(bases, 10u);  // the base carries the pile through these
-  EXPECT_EQ(rows, pairs + walls);
+  EXPECT_GT(rows, nGrains);
 }
 
 TEST_F(TinySweeps, DownwardWallRaisesTheApparentMass) {
