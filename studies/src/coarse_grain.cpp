@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "silodem/studies/config_bounds.h"
+
 namespace silodem::studies {
 
 namespace {
@@ -71,9 +73,9 @@ class Grid {
     // the same nodes, whatever the lowest grain does, so fields can be subtracted node by node.
     z0_ = s.floorZ - cut_ - h_ * std::ceil(std::max(0.0, s.floorZ - zLow) / h_);
     nz_ = static_cast<size_t>(std::ceil((zHigh + cut_ - z0_) / h_));
-    if (static_cast<double>(nr_) * static_cast<double>(nz_) > 4e6)
+    if (static_cast<double>(nr_) * static_cast<double>(nz_) > kMaxMapCells)
       throw std::invalid_argument("coarse-graining grid of " + std::to_string(nr_) + " x " + std::to_string(nz_) +
-                                  " nodes: more than 4e6; use a larger spacing");
+                                  " nodes: more than kMaxMapCells; use a larger spacing");
     // The 3D Gaussian's normalisation; the ring average adds exp(-x) I_0(x) (scaledBesselI0).
     norm_ = 1.0 / std::pow(2.0 * kPi * w_ * w_, 1.5);
     wr_.resize(nr_);

@@ -2,6 +2,8 @@
 // estimated from the config alone, against a stated limit.
 #include "silodem/studies/config_bounds.h"
 
+#include "silodem/studies/coarse_grain.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -160,8 +162,13 @@ void boundCoarseGraining(const StudyConfig& c) {
   if (!(m.cg_width > 0) || c.study == "tradeoff") return;  // the tradeoff coarse-grains nothing
   const Extent e = extentOf(c.packing.n, c.packing.radius, c.packing);
   const double radius = c.packing.radius;
-  // The grid reaches 4 w beyond the wall, the floor and the top (coarse_grain.h).
-  const double span = 8 * m.cg_width;
+  // A grid coarser than the kernel samples the field too sparsely to show it.
+  if (m.cg_spacing > m.cg_width)
+    throw ConfigError("measure.cg_spacing", valueText(m.cg_spacing),
+                      "<= measure.cg_width (" + valueText(m.cg_width) + " d)",
+                      "a grid coarser than the kernel's width undersamples the coarse-grained fields");
+  // The grid reaches the cut-off beyond the wall, the floor and the top (coarse_grain.h).
+  const double span = 2 * kCoarseGrainCutoffWidths * m.cg_width;
   const double nodes = std::ceil((radius + span / 2) / m.cg_spacing) * std::ceil((e.reachHeight + span) / m.cg_spacing);
   if (nodes > kMaxMapCells)
     throw ConfigError("measure.cg_spacing", valueText(m.cg_spacing),

@@ -133,7 +133,7 @@ const std::vector<ConfigField> kFields = {
      "of density, stress and zeta; 0: none"},
     {"measure.cg_spacing", [](StudyConfig& c) -> FieldRef { return &c.measure.cg_spacing; }, "d", gt(0),
      kStudyPour | kSweeps,
-     "grid step in r and z of the coarse-grained fields"},
+     "grid step in r and z of the coarse-grained fields", "<= measure.cg_width"},
     {"measure.cg_moving", [](StudyConfig& c) -> FieldRef { return &c.measure.cg_moving; }, "", {}, kWallStudies,
      "also coarse-grain the snapshots taken while the wall moves (sweep.snapshot_distances)"},
 

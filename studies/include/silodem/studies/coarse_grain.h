@@ -15,18 +15,22 @@
 
 namespace silodem::studies {
 
+// How many widths w from a node a source still counts (the config's bound on the grid uses it).
+inline constexpr double kCoarseGrainCutoffWidths = 4.0;
+
 struct CoarseGrainOptions {
   double width = 1.0;    // w, d
   double spacing = 0.5;  // grid step in r and z, d
   // Sources farther than cutoffWidths * w from a node in the (r, z) plane are left out, without
   // renormalising: beyond 4 w lies 3e-4 of the weight of a source off the axis, 1.1e-3 on it.
-  double cutoffWidths = 4.0;
+  double cutoffWidths = kCoarseGrainCutoffWidths;
 };
 
 // The grid covers r in [0, R + cutoff] and z from the floor - cutoff to the top grain + cutoff,
 // so that it holds all of every grain's weight. Values are rounded to 6 significant digits, so
 // that result.json holds them exactly. Throws std::invalid_argument for a width or spacing
-// that is not positive, or a grid of more than 4e6 nodes.
+// that is not positive, or a grid of more than kMaxMapCells nodes (config_bounds.h, which
+// refuses such a config before any run).
 CoarseGrainedResult coarseGrain(const SnapshotView& s, const CoarseGrainOptions& options = {});
 
 }  // namespace silodem::studies
