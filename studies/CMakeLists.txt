@@ -2,6 +2,7 @@
 # JSON form. Depends on nlohmann_json only, so render can read results without engine/ or the
 # rest of studies/: render links this and nothing else of studies.
 add_library(silodem_results STATIC
+  src/atomic_file.cpp  # also render's: pages and collections are written the same way
   src/json_units.cpp
   src/results/coarse_grained_result.cpp
   src/results/comparison.cpp
@@ -25,7 +26,6 @@ add_library(silodem_studies
   src/measurements.cpp
   src/coarse_grain.cpp
   src/grain_stress.cpp
-  src/atomic_file.cpp
   src/state_file.cpp
   src/checkpoint.cpp
   src/snapshot.cpp

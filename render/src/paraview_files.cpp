@@ -1,13 +1,10 @@
 #include "paraview_files.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include <system_error>
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -77,28 +74,18 @@ vtkSmartPointer<vtkTypeInt64Array> ids(const char* name, const std::vector<int64
   return a;
 }
 
-// Binary, zlib-compressed, appended: the smallest files ParaView reads fast. Written under a
-// temporary name and renamed, so that a reader never sees half a file.
+// Binary, zlib-compressed, appended: the smallest files ParaView reads fast. Written to memory,
+// then to the file atomically (text_file.h), so that a reader never sees half a file.
 template <class Writer, class Data>
-void write(Data* data, const fs::path& vtp) {
-  const fs::path tmp = vtp.parent_path() / ("." + vtp.filename().string() + ".tmp-" + std::to_string(::getpid()));
+void write(Data* data, const fs::path& file) {
   auto w = make<Writer>();
-  w->SetFileName(tmp.string().c_str());
   w->SetInputData(data);
   w->SetDataModeToAppended();
   w->EncodeAppendedDataOff();
   w->SetCompressorTypeToZLib();
-  if (w->Write() != 1) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw RenderError("cannot write " + vtp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, vtp, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw RenderError("cannot rename " + vtp.string() + " into place: " + ec.message());
-  }
+  w->WriteToOutputStringOn();
+  if (w->Write() != 1) throw RenderError("cannot write " + file.string() + ": VTK's writer failed");
+  writeTextAtomic(w->GetOutputString(), file);
 }
 
 }  // namespace

@@ -120,11 +120,6 @@ ParticleTable readParticleCsv(const std::filesystem::path& csv) {
   return t;
 }
 
-std::filesystem::path contactCsvOf(const std::filesystem::path& particleCsv) {
-  std::filesystem::path p = particleCsv;
-  return p.replace_filename(particleCsv.stem().string() + "_contacts.csv");
-}
-
 ContactTable readContactCsv(const std::filesystem::path& csv) {
   std::ifstream in(csv);
   if (!in) throw RenderError("cannot open contact file " + csv.string());

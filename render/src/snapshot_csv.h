@@ -37,9 +37,6 @@ struct ContactTable {
   std::size_t size() const { return idI.size(); }
 };
 
-// "snapshots/run0_stop.csv" -> "snapshots/run0_stop_contacts.csv" (studies/snapshot.h).
-std::filesystem::path contactCsvOf(const std::filesystem::path& particleCsv);
-
 // Throws RenderError if the file cannot be opened or lacks a column.
 ContactTable readContactCsv(const std::filesystem::path& csv);
 

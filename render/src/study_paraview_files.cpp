@@ -57,7 +57,7 @@ std::vector<std::string> StudyFigures::snapshotVtk(const Snapshot& s, const std:
     files.push_back(stem + ".vtp");
     written_.push_back(folder / files.back());
 
-    const fs::path contacts = contactCsvOf(csv);
+    const fs::path contacts = studies::contactCsvPath(csv.string());
     std::error_code ec;
     if (fs::is_regular_file(contacts, ec)) {
       writeContactVtp(readContactCsv(contacts), folder / (stem + "_contacts.vtp"));

@@ -1,6 +1,7 @@
 #pragma once
-// Internal: a text file (a page, a .pvd collection) written atomically: a temporary file
-// beside it, then a rename, so that a reader never sees half a file.
+// Internal: a text file (a page, a .pvd collection) written atomically through the results'
+// writer (silodem/studies/atomic_file.h: temporary file, fsync, rename), its failure as the
+// RenderError that render's callers expect.
 #include <filesystem>
 #include <string>
 

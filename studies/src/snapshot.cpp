@@ -95,14 +95,6 @@ void writeContactCsv(const SnapshotView& v, const std::string& path) {
 
 }  // namespace
 
-std::string contactCsvPath(const std::string& particleCsv) {
-  const std::string stem =
-      particleCsv.size() > 4 && particleCsv.compare(particleCsv.size() - 4, 4, ".csv") == 0
-          ? particleCsv.substr(0, particleCsv.size() - 4)
-          : particleCsv;
-  return stem + "_contacts.csv";
-}
-
 Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double time, double wallDistance,
                       const StudyConfig& cfg, const std::vector<double>& zInitial, const std::string& csvPath,
                       const std::string& csvRel) {

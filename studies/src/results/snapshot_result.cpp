@@ -141,6 +141,11 @@ json toJson(const SnapshotResult& s) {
   return j;
 }
 
+std::string contactCsvPath(const std::string& particleCsv) {
+  const bool csv = particleCsv.size() > 4 && particleCsv.compare(particleCsv.size() - 4, 4, ".csv") == 0;
+  return (csv ? particleCsv.substr(0, particleCsv.size() - 4) : particleCsv) + "_contacts.csv";
+}
+
 SnapshotResult snapshotFromJson(const json& j) {
   SnapshotResult s;
   s.label = readMember<std::string>(j, "label");

@@ -24,9 +24,6 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
                       const StudyConfig& cfg, const std::vector<double>& zInitial, const std::string& csvPath,
                       const std::string& csvRel);
 
-// "snapshots/run0_stop.csv" -> "snapshots/run0_stop_contacts.csv".
-std::string contactCsvPath(const std::string& particleCsv);
-
 // Cheap measurements for the time series: height, apparent mass, saturation stress.
 struct SeriesPoint {
   double z0, apparentMass, saturation;

@@ -76,6 +76,10 @@ struct SnapshotResult {
   CoarseGrainedResult coarseGrained;
 };
 
+// The contact network beside a snapshot's particle file (SCHEMA.md):
+// "snapshots/run0_stop.csv" -> "snapshots/run0_stop_contacts.csv".
+std::string contactCsvPath(const std::string& particleCsv);
+
 nlohmann::json toJson(const FitResult& f);
 FitResult fitFromJson(const nlohmann::json& j);
 nlohmann::json toJson(const SnapshotResult& s);
