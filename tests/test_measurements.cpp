@@ -807,6 +807,45 @@ TEST(CoarseGrain, ZetaIsTheMeanMobilisationWhereThereAreContacts) {
   EXPECT_THROW(coarseGrain(s.view(), {1.0, -1.0}), std::invalid_argument);
 }
 
+TEST(CoarseGrain, ZetaOfTwoPopulationsIsWeightedByTheKernelAlone) {
+  // Two populations: the contacts below the plane z = 6 d mobilised to zeta 0.2, those above
+  // to 0.8, those in it to 0.5. Every layer of contacts is the same set of points, so at a node
+  // in the plane the kernel weights of the layers k d below and k d above are equal, and the
+  // field is 0.5 there however far the kernel reaches. The lower contacts carry more force (the
+  // weight above them): a field weighted by fn, or by the virial, would lean towards 0.2 there.
+  // Far from the plane each population gives its own value.
+  Scene s;
+  const int layers = 12;
+  buildLattice(s, layers, true);
+  const double plane = s.floorZ + 6;
+  for (ContactRecord& ct : s.contacts) {
+    const double z = s.pos[ct.i].z - 0.5 * ct.branch.z;  // the contact point of two equal spheres
+    const double zeta = z < plane - 1e-9 ? 0.2 : z > plane + 1e-9 ? 0.8 : 0.5;
+    ct.ft = zeta * s.mu * ct.fn;
+  }
+  // Rows at floor + (l + 1/2) 0.8 d - 4 d (the grid's anchor): one row lies in the plane.
+  const CoarseGrainedResult c = coarseGrain(s.view(), {1.0, 0.8});
+  size_t inPlane = 0, low = 0, high = 0;
+  for (size_t l = 0; l < c.z.size(); ++l)
+    for (size_t k = 0; k < c.r.size(); ++k) {
+      const double zeta = c.zeta[l][k];
+      if (!std::isfinite(zeta)) continue;
+      if (std::fabs(c.z[l] - plane) < 1e-9) {
+        ++inPlane;
+        EXPECT_NEAR(zeta, 0.5, 1e-5) << "r " << c.r[k];
+      } else if (c.z[l] < s.floorZ + 1.5) {  // every contact within 4 w below the plane's reach
+        ++low;
+        EXPECT_NEAR(zeta, 0.2, 1e-5) << "z " << c.z[l] << " r " << c.r[k];
+      } else if (c.z[l] > plane + 4.5 && c.z[l] < s.floorZ + layers) {
+        ++high;
+        EXPECT_NEAR(zeta, 0.8, 1e-5) << "z " << c.z[l] << " r " << c.r[k];
+      }
+    }
+  EXPECT_GT(inPlane, 5u);
+  EXPECT_GT(low, 5u);
+  EXPECT_GT(high, 5u);
+}
+
 namespace {
 
 // The field summed over the whole grid, each node with its ring's volume 2 pi r h^2: a

@@ -13,6 +13,7 @@
 
 #include "json_schema_check.h"
 #include "silodem/studies/atomic_file.h"
+#include "silodem/studies/coarse_grain.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/measurements.h"
 #include "silodem/studies/results/study_result.h"
@@ -102,6 +103,62 @@ TEST(StressAtRest, FrictionlessWallGivesWeightPerAreaAtTheBase) {
     if (!sim.particles().immobile[i] && sim.particles().pos[i].z > sp.z[0]) above += sim.particles().mass[i];
   EXPECT_NEAR(sp.sigmaZZ[0] / (above / (M_PI * 9.0)), 1.0, 0.05);
   EXPECT_NEAR(apparentMass(v).value, 1.0, 0.02);
+}
+
+TEST(CoarseGrainedStress, CrossSectionMeanFollowsTheSlabProfileOfASettledPile) {
+  // A disordered pile with wall friction (a Janssen-like profile, not linear in depth): the
+  // coarse-grained sigma_zz averaged over the cross-section and over the grid rows inside a
+  // slab is the slab profile, up to what the kernel and the branches carry across the slab's
+  // faces. In a silo this narrow (28 grains a layer) the slab profile of 2 d slabs itself
+  // alternates by a few per cent with the layering, which the field smooths. Seeds 1 to 4 gave
+  // at most 4.8 to 8.5 % in a slab (w = 0.5 d, 2 d slabs) and 2.3 to 5.5 % (w = 1 d, 3 d
+  // slabs): the bounds are 12 % and 8 %. Over the whole bulk the faces inside cancel and only
+  // the two outer ones remain: 0.01 to 1.1 % (bound 2 %). A missing factor, a wrong ring
+  // volume or a branch integrated over half its length would be off by far more.
+  Simulation sim = column(0.5, 600, 4);
+  ASSERT_TRUE(settle(sim, 1e-8, 80.0));
+  const std::vector<ContactRecord> contacts = sim.contacts();
+  const SnapshotView v = makeSnapshotView(sim.particles(), contacts, sim.config());
+  const double top = baseTop(v);
+  const Height h = pileHeight(v);
+  struct Case {
+    double w, slab, perSlab;
+  };
+  for (const Case& cs : {Case{0.5, 2.0, 0.12}, Case{1.0, 3.0, 0.08}}) {
+    StressProfileOptions o;
+    o.slabThickness = cs.slab;
+    const StressProfile sp = stressProfile(v, top + 1.0, h.z0, o);
+    const CoarseGrainedResult c = coarseGrain(v, {cs.w, 0.25});
+    const double dr = c.r[1] - c.r[0], R = v.cylinderRadius;
+    int compared = 0;
+    double worst = 0, fieldSum = 0, profileSum = 0;
+    for (size_t k = 0; k < sp.z.size(); ++k) {
+      const double zLo = sp.z[k] - cs.slab / 2, zHi = sp.z[k] + cs.slab / 2;
+      if (zHi > h.z0 - 2.0) break;  // the loose surface layer
+      double mean = 0;
+      int rows = 0;
+      for (size_t l = 0; l < c.z.size(); ++l) {
+        if (c.z[l] < zLo || c.z[l] >= zHi) continue;
+        double sum = 0;
+        for (size_t q = 0; q < c.r.size(); ++q) sum += c.sigmaZZ[l][q] * 2 * M_PI * c.r[q] * dr;
+        mean += sum / (M_PI * R * R);
+        ++rows;
+      }
+      ASSERT_GT(rows, 0);
+      mean /= rows;
+      const double rel = std::fabs(mean / sp.sigmaZZ[k] - 1);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, cs.perSlab) << "w " << cs.w << " slab " << cs.slab << " at z " << sp.z[k] << ": field " << mean
+                                 << ", profile " << sp.sigmaZZ[k];
+      fieldSum += mean;
+      profileSum += sp.sigmaZZ[k];
+      ++compared;
+    }
+    EXPECT_GE(compared, 4) << "w " << cs.w;
+    EXPECT_NEAR(fieldSum / profileSum, 1.0, 0.02) << "w " << cs.w;
+    std::printf("w = %g d, slabs of %g d: %d slabs, largest relative difference %.4f, over the bulk %.5f\n", cs.w,
+                cs.slab, compared, worst, fieldSum / profileSum - 1);
+  }
 }
 
 class TinySweeps : public ::testing::Test {
