@@ -8,8 +8,8 @@
 // What this found: a grain added in contact (Simulation::addParticle) starts with its weight as
 // its force, so silodem's first half kick leaves its contacts out, where LAMMPS computes the
 // forces before the first step. The studies never add a grain in contact (the pour inserts
-// them apart, the base grains are fixed), so no study is affected; the trajectory check below
-// starts silodem from LAMMPS's setup forces (`run 0`) to compare the steps themselves.
+// them apart, the base grains are fixed), so no study is affected; Simulation::refreshForces()
+// now computes them as LAMMPS's setup does, and the check below compares those first.
 
 #include <gtest/gtest.h>
 
@@ -149,13 +149,24 @@ TEST(Lammps, ASheardSceneHasTheSameForcesAndTorquesAsInLammps) {
   ASSERT_EQ(setup.size(), grains.size());
   ASSERT_EQ(lmp.size(), grains.size());
 
-  // The steps from the same forces: LAMMPS's setup forces in silodem's state.
-  EngineState state = sim.saveState();
-  for (size_t i = 0; i < grains.size(); ++i) {
-    state.particles.force[i] = setup.at(static_cast<int>(i) + 1).force;
-    state.particles.torque[i] = setup.at(static_cast<int>(i) + 1).torque;
+  // The setup: silodem's forces of the state (refreshForces) against LAMMPS's `run 0`.
+  sim.refreshForces();
+  {
+    const ParticleArrays& q = sim.particles();
+    double fMax = 0, tMax = 0, dF = 0, dT = 0;
+    for (size_t i = 0; i < q.size(); ++i) {
+      const Dumped& d = setup.at(static_cast<int>(i) + 1);
+      fMax = std::max(fMax, norm(d.force));
+      tMax = std::max(tMax, norm(d.torque));
+      dF = std::max(dF, norm(q.force[i] - d.force));
+      dT = std::max(dT, norm(q.torque[i] - d.torque));
+    }
+    // The springs start at zero and the setup does not advance them (nor does refreshForces),
+    // and gamma_t = 0: no tangential force and no torque yet.
+    EXPECT_GT(fMax, 10.0);
+    EXPECT_LT(dF, 1e-12 * fMax) << "setup forces";
+    EXPECT_LT(dT, 1e-12 * std::max(tMax, 1.0)) << "setup torques";
   }
-  sim.loadState(state);
   ASSERT_TRUE(sim.step(steps));
   const ParticleArrays& p = sim.particles();
   double fScale = 0, tScale = 0, slipping = 0;

@@ -650,6 +650,34 @@ Observables Simulation::observe() const {
   return o;
 }
 
+void Simulation::refreshForces() {
+  // Loading the state builds the neighbour list, which a scene that has not stepped lacks.
+  EngineState st = saveState();
+  loadState(st);
+  ParticleArrays& p = st.particles;
+  for (size_t i = 0; i < p.size(); ++i) {
+    p.force[i] = p.immobile[i] ? Vec3{} : p.mass[i] * impl_->cfg.gravity;
+    p.torque[i] = {};
+  }
+  // The contact point lies a_i along -n from the centre of i (n from j to i), on the wall at
+  // the branch's far end: the levers of the pair and wall torques.
+  for (const ContactRecord& c : contacts()) {
+    auto add = [&p](int32_t k, Vec3 f, Vec3 lever) {
+      if (p.immobile[k]) return;
+      p.force[k] += f;
+      p.torque[k] += cross(lever, f);
+    };
+    if (c.j < 0) {
+      add(c.i, c.force, -1.0 * c.branch);
+      continue;
+    }
+    const Vec3 n = (1.0 / norm(c.branch)) * c.branch;
+    add(c.i, c.force, -p.radius[c.i] * n);
+    add(c.j, -1.0 * c.force, p.radius[c.j] * n);
+  }
+  loadState(st);
+}
+
 std::vector<ContactRecord> Simulation::contacts() const {
   // Evaluation only: with Update = false the wall kernel writes nothing, so the const_cast is
   // just to share the step's (non-const) kernel.

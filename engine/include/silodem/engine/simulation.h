@@ -109,6 +109,12 @@ class Simulation {
   size_t addParticle(Vec3 pos, double radius, double mass, bool immobile = false,
                      Vec3 vel = {}, Vec3 omega = {});
 
+  // Sets every mobile grain's force and torque to those of the current positions, velocities
+  // and springs (its weight plus its contacts; springs unchanged), as LAMMPS does at the setup
+  // of a run. A step kicks with the forces the last step left; after addParticle of a grain in
+  // contact, or a state whose springs were changed, call this first. Cold path (contacts()).
+  void refreshForces();
+
   // Starts the side wall program at the current time.
   void setWallProgram(const WallProgram& program);
 
