@@ -281,7 +281,8 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
       F += c.force;
       if constexpr (WF) T -= a * c.nxFt;
       if constexpr (Update) wallFz[i] = c.force.z;
-      if (rec) rec[(*nrec)++] = {ContactKind::SideWall, i, -1, a * n, c.force, c.fn, c.ft, rho + a - R};
+      // The branch runs from the contact point on the wall to the centre, as the floor's does.
+      if (rec) rec[(*nrec)++] = {ContactKind::SideWall, i, -1, (R - rho) * n, c.force, c.fn, c.ft, rho + a - R};
     } else if constexpr (WF && Update) {
       wallShear[i] = {};
     }
@@ -659,21 +660,17 @@ void Simulation::refreshForces() {
     p.force[i] = p.immobile[i] ? Vec3{} : p.mass[i] * impl_->cfg.gravity;
     p.torque[i] = {};
   }
-  // The contact point lies a_i along -n from the centre of i (n from j to i), on the wall at
-  // the branch's far end: the levers of the pair and wall torques.
+  // The step's torques act at the lever a_i along -n from the centre of i (n towards i, from
+  // its partner or the wall), for pairs and walls alike.
   for (const ContactRecord& c : contacts()) {
     auto add = [&p](int32_t k, Vec3 f, Vec3 lever) {
       if (p.immobile[k]) return;
       p.force[k] += f;
       p.torque[k] += cross(lever, f);
     };
-    if (c.j < 0) {
-      add(c.i, c.force, -1.0 * c.branch);
-      continue;
-    }
     const Vec3 n = (1.0 / norm(c.branch)) * c.branch;
     add(c.i, c.force, -p.radius[c.i] * n);
-    add(c.j, -1.0 * c.force, p.radius[c.j] * n);
+    if (c.j >= 0) add(c.j, -1.0 * c.force, p.radius[c.j] * n);
   }
   loadState(st);
 }
