@@ -11,6 +11,7 @@
 #include "bench_savings.h"
 #include "commands.h"
 #include "compare_command.h"
+#include "lammps_commands.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/state_file.h"
 
@@ -87,6 +88,29 @@ int dispatch(int argc, char** argv) {
   CLI::App* indexCmd = app.add_subcommand("index", "write FOLDER/index.html: every run in an output folder, on one page");
   indexCmd->add_option("folder", indexFolder, "output folder (default ./silodem-out)");
 
+  ExportOptions exportOpt;
+  CLI::App* exportCmd = app.add_subcommand("export", "write a study as input for another engine");
+  exportCmd->require_subcommand(1);
+  CLI::App* exportLammps =
+      exportCmd->add_subcommand("lammps", "a LAMMPS deck: packings, one input a wall run, a manifest (docs/lammps.md)");
+  exportLammps->add_option("study", exportOpt.study, "study name (upward-sweep, downward-sweep)")->required();
+  exportLammps->add_option("--preset,-p", exportOpt.preset, "preset (quick, paper, tiny, ...)");
+  exportLammps->add_option("--config,-c", exportOpt.configFile, "JSON file overriding the preset");
+  exportLammps->add_option("--set,-s", exportOpt.sets, "override one key: key.path=value (repeatable)");
+  exportLammps->add_option("--out,-o", exportOpt.outDir, "folder to write the deck into")->required();
+  exportLammps->add_option("--cache", exportOpt.cacheDir, "packing cache (default ./silodem-out/packings)");
+  exportLammps->add_flag("--no-preload", "start the wall program from the data file as it is, with no tangential springs");
+
+  ImportOptions importOpt;
+  CLI::App* importCmd = app.add_subcommand("import", "measure a study another engine ran");
+  importCmd->require_subcommand(1);
+  CLI::App* importLammps =
+      importCmd->add_subcommand("lammps", "read the dumps of an exported deck into result.json, figures and report");
+  importLammps->add_option("dir", importOpt.exportDir, "the folder `silodem export lammps` wrote, after LAMMPS ran")
+      ->required();
+  importLammps->add_option("--out,-o", importOpt.outDir, "result folder (default ./silodem-out/lammps-import-<time>)");
+  importLammps->add_flag("--no-render", "skip figures and report");
+
   BenchOptions bench;
   CLI::App* b = app.add_subcommand("bench", "particle-steps per second on settled packings");
   b->add_option("--n", bench.smallN, "mobile grains in the R = 5 d packing");
@@ -133,6 +157,17 @@ int dispatch(int argc, char** argv) {
     compare.render = compareCmd->count("--no-render") == 0;
     compare.quiet = quiet;
     return compareCommand(compare);
+  }
+  if (*exportLammps) {
+    exportOpt.preload = exportLammps->count("--no-preload") == 0;
+    exportOpt.quiet = quiet;
+    return exportLammpsCommand(exportOpt);
+  }
+  if (*importLammps) {
+    importOpt.outGiven = importLammps->count("--out") > 0;
+    importOpt.render = importLammps->count("--no-render") == 0;
+    importOpt.quiet = quiet;
+    return importLammpsCommand(importOpt);
   }
   if (*b) {
     validateBenchOptions(bench);

@@ -45,6 +45,9 @@ add_library(silodem_studies
   src/presets.cpp
   src/config_fields.cpp
   src/config_reference.cpp
+  src/lammps_deck.cpp
+  src/lammps_dump.cpp
+  src/lammps_import.cpp
 )
 target_include_directories(silodem_studies PUBLIC include PRIVATE src)
 target_link_libraries(silodem_studies PUBLIC silodem_results silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)

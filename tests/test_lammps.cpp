@@ -19,11 +19,21 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
 
 #include "silodem/engine/simulation.h"
+#include "silodem/studies/atomic_file.h"
+#include "silodem/studies/config_io.h"
+#include "silodem/studies/lammps_deck.h"
+#include "silodem/studies/lammps_dump.h"
+#include "silodem/studies/lammps_import.h"
+#include "silodem/studies/scene_setup.h"
+#include "silodem/studies/snapshot.h"
+#include "silodem/studies/state_file.h"
+#include "silodem/studies/study.h"
 
 namespace fs = std::filesystem;
 using namespace silodem;
@@ -193,6 +203,174 @@ TEST(Lammps, ASheardSceneHasTheSameForcesAndTorquesAsInLammps) {
   EXPECT_LT(dPos, 1e-12);
   EXPECT_LT(dForce, 1e-9 * fScale);
   EXPECT_LT(dTorque, 1e-9 * tScale);
+  std::error_code ec;
+  if (!HasFailure()) fs::remove_all(dir, ec);
+}
+
+// ---- the exported deck (silodem export lammps) ---------------------------------------------
+
+namespace {
+
+bool haveLmp() { return std::system("command -v lmp >/dev/null 2>&1") == 0; }
+
+fs::path freshDir(const std::string& name) {
+  std::random_device rd;
+  const fs::path d = fs::temp_directory_path() / ("silodem-deck-" + name + "-" + std::to_string(rd()));
+  fs::create_directories(d);
+  return d;
+}
+
+// The tiny upward sweep's config with a short program, so that LAMMPS runs it in a second and
+// dumps every 100 steps: 500 steps of movement, a snapshot half-way, 300 of relaxation.
+studies::StudyConfig shortTinyRun() {
+  return studies::resolveConfig("upward-sweep", "tiny", "",
+                                {"measure.series_interval=0.01", "sweep.move_distance=0.005",
+                                 "sweep.snapshot_distances=[0.0025]", "sweep.relax_max_time=0.03",
+                                 "sweep.relax_threshold=1e-12", "packing.replicas=1"})
+      .config;
+}
+
+EngineState pouredPacking(const studies::StudyConfig& cfg, const fs::path& cache, std::optional<studies::PourInfo>* pour) {
+  nlohmann::json header;
+  const std::string path = studies::ensurePacking(cfg, studies::toJson(cfg), cache.string(), {}, pour);
+  return studies::loadStateFile(path, header);
+}
+
+void runLmp(const fs::path& dir, const std::string& input, const std::string& log) {
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 lmp -in " + input + " -log " + log +
+                          " -screen none";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "lmp failed; see " << (dir / log);
+}
+
+}  // namespace
+
+TEST(LammpsDeck, AnExportedRunStepsAsSilodemStepsTheSameState) {
+  // The whole deck against the engine: the packing as the data file has it (no springs, which a
+  // data file cannot hold: --no-preload), the model, the frozen base and its excluded pairs,
+  // the floor, the side wall moving at v_s and stopping, stepped by both codes. Every grain must
+  // stay where silodem puts it, to round-off, through the move, the stop and the relaxation:
+  // a parameter, a wall convention or a mass of the base that differed would show at once
+  // (one step more of wall velocity moved the grains by 2e-5 d by the end).
+  if (!haveLmp()) GTEST_SKIP() << "lmp not found (Debian's lammps, installed by build.sh)";
+  const fs::path dir = freshDir("steps");
+  const studies::StudyConfig cfg = shortTinyRun();
+  std::optional<studies::PourInfo> pour;
+  const EngineState packing = pouredPacking(cfg, dir / "cache", &pour);
+  studies::LammpsExportOptions eo;
+  eo.preload = false;
+  studies::exportLammps(cfg, {packing}, {pour}, dir.string(), eo);
+  const studies::LammpsManifest m =
+      studies::lammpsManifestFromJson(nlohmann::json::parse(studies::readFile((dir / "manifest.json").string())));
+  ASSERT_EQ(m.runs.size(), 1u);
+  const studies::LammpsRun& run = m.runs[0];
+  EXPECT_EQ(run.moveSteps, 500);
+  EXPECT_EQ(run.seriesSteps, 100);
+  runLmp(dir, run.input, run.log);
+
+  // silodem from the same state: springs cleared, forces of that state, the same program.
+  EngineState start = packing;
+  start.pairSprings.clear();
+  for (Vec3& s : start.sideWallSprings) s = {};
+  for (Vec3& s : start.floorSprings) s = {};
+  Simulation sim(studies::sceneFor(cfg));
+  sim.loadState(start);
+  sim.setWallProgram(WallProgram({{run.moveSteps * cfg.model.dt, run.speed}}));
+  sim.refreshForces();
+  // And the import: LAMMPS's dumps measured by import against silodem's own states measured by
+  // the same code. The states agree to round-off, so every measured number must agree closely.
+  const fs::path imported = dir / "imported";
+  const nlohmann::json result = studies::importLammps(dir.string(), imported.string(), {"test", "test", "test"});
+  const studies::StudyResult r = studies::studyResultFromJson(result);
+  ASSERT_EQ(r.runs.size(), 1u);
+  EXPECT_EQ(r.provenance.engine, "LAMMPS");
+  EXPECT_EQ(r.provenance.ranks, 1);
+  EXPECT_NE(r.provenance.engineVersion.find("LAMMPS"), std::string::npos);
+  EXPECT_FALSE(r.runs[0].relaxedToThreshold);  // a threshold of 1e-12 is not reached in 300 steps
+  std::map<int64_t, std::string> snapshotAt = {{0, "start"}, {run.moveSteps, "stop"}, {run.lastStep(), "relaxed"}};
+  for (const auto& [label, step] : run.moving) snapshotAt[step] = label;
+  std::vector<int64_t> steps;
+  for (int64_t k = 0; k <= run.lastStep(); k += run.seriesSteps) steps.push_back(k);
+  for (const auto& [step, label] : snapshotAt) steps.push_back(step);
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  int64_t done = 0, compared = 0, measured = 0;
+  double worst = 0, slowest = 1e9, rrWorst = 0;
+  for (int64_t step : steps) {
+    ASSERT_TRUE(sim.step(step - done));
+    done = step;
+    const ParticleArrays& p = sim.particles();
+    if (step % run.seriesSteps == 0) {
+      const studies::LammpsGrains g =
+          studies::readLammpsGrains((dir / run.dumpDir / ("grains." + std::to_string(step) + ".dump")).string());
+      ASSERT_EQ(g.particles.size(), p.size());
+      double dx = 0, vMax = 0;
+      for (size_t k = 0; k < g.particles.size(); ++k) {
+        const size_t i = static_cast<size_t>(g.particles.id[k]);  // silodem ids are insertion indices here
+        ASSERT_EQ(p.id[i], g.particles.id[k]);
+        dx = std::max(dx, norm(p.pos[i] - g.particles.pos[k]));
+        vMax = std::max(vMax, norm(p.vel[i]));
+      }
+      worst = std::max(worst, dx);
+      slowest = std::min(slowest, vMax);
+      EXPECT_LT(dx, 1e-11) << "step " << step;
+      ++compared;
+    }
+    if (!snapshotAt.count(step)) continue;
+    const std::string label = snapshotAt[step];
+    const Observables o = sim.observe();
+    studies::SnapshotState state{p, sim.contacts(), (o.kineticTranslational + o.kineticRotational) / o.mobileCount,
+                                 o.maxOverlap};
+    const studies::Snapshot ours = studies::measureSnapshot(std::move(state), sim.config(), label, 0, 0, cfg, {},
+                                                            (dir / ("ours_" + label + ".csv")).string(), "x.csv");
+    const studies::SnapshotResult* theirs = nullptr;
+    for (const studies::SnapshotResult& sr : r.runs[0].snapshots)
+      if (sr.label == label) theirs = &sr;
+    ASSERT_NE(theirs, nullptr) << label;
+    const studies::SnapshotResult& a = ours.measured;
+    const studies::SnapshotResult& b = *theirs;
+    auto near = [&](double x, double y, const char* what) {
+      EXPECT_NEAR(x, y, 1e-7 * (std::fabs(x) + 1e-3)) << label << " " << what;
+    };
+    near(a.apparentMass, b.apparentMass, "apparent mass");
+    near(a.baseLoad, b.baseLoad, "base load");
+    near(a.saturationStress, b.saturationStress, "saturation stress");
+    near(a.height, b.height, "height");
+    near(a.packingFraction, b.packingFraction, "packing fraction");
+    near(a.kineticEnergyPerParticle, b.kineticEnergyPerParticle, "kinetic energy");
+    near(a.maxOverlap, b.maxOverlap, "largest overlap");
+    // The wall contacts are read differently by the two codes. LAMMPS's wall fixes report the
+    // forces of the step (the dashpot at half-step velocities, the spring just capped);
+    // silodem's contacts() evaluates them at the end of the step (full-step velocities, the
+    // stored spring), as LAMMPS's pair/local does for pairs. A wall contact sliding past a
+    // moving wall then reads zeta a little below 1 in silodem, 1 in LAMMPS: the two top bins of
+    // the wall histogram may trade counts, every other bin must agree, and sigma_rr, which the
+    // side-wall contacts load, differs by up to 9e-4 of itself in a slab (bound 2e-3).
+    {
+      const std::vector<int64_t>& wa = a.zeta.wall;
+      const std::vector<int64_t>& wb = b.zeta.wall;
+      ASSERT_EQ(wa.size(), wb.size());
+      const size_t top = wa.size() - 2;  // the bin below the Coulomb bin
+      for (size_t k = 0; k < top; ++k) EXPECT_EQ(wa[k], wb[k]) << label << ": wall zeta bin " << k;
+      EXPECT_EQ(wa[top] + wa[top + 1], wb[top] + wb[top + 1]) << label << ": wall zeta at and near the limit";
+    }
+    EXPECT_EQ(a.zeta.bulk, b.zeta.bulk) << label << ": zeta histogram of the bulk pairs";
+    ASSERT_EQ(a.stress.sigmaZZ.size(), b.stress.sigmaZZ.size()) << label;
+    for (size_t k = 0; k < a.stress.sigmaZZ.size(); ++k) {
+      near(a.stress.sigmaZZ[k], b.stress.sigmaZZ[k], "sigma_zz");
+      const double rr = std::fabs(a.stress.sigmaRR[k] - b.stress.sigmaRR[k]) / std::max(std::fabs(a.stress.sigmaRR[k]), 1e-9);
+      rrWorst = std::max(rrWorst, rr);
+      EXPECT_LT(rr, 2e-3) << label << " sigma_rr at z " << a.stress.z[k];
+    }
+    EXPECT_EQ(a.janssen.ok, b.janssen.ok) << label;
+    if (a.janssen.ok && b.janssen.ok) near(a.janssen.kappa, b.janssen.kappa, "Janssen kappa");
+    ++measured;
+  }
+  std::printf("%lld dumps of %lld steps compared: max |dx| = %.3g d; %lld snapshots measured alike (sigma_rr "
+              "within %.2g of itself)\n", static_cast<long long>(compared), static_cast<long long>(run.lastStep()),
+              worst, static_cast<long long>(measured), rrWorst);
+  EXPECT_EQ(compared, run.lastStep() / run.seriesSteps + 1);
+  EXPECT_EQ(measured, static_cast<int64_t>(snapshotAt.size()));
+  EXPECT_GT(slowest, 1e-4) << "the grains must move, or the comparison shows nothing";
   std::error_code ec;
   if (!HasFailure()) fs::remove_all(dir, ec);
 }

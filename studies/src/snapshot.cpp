@@ -98,10 +98,20 @@ void writeContactCsv(const SnapshotView& v, const std::string& path) {
 Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double time, double wallDistance,
                       const StudyConfig& cfg, const std::vector<double>& zInitial, const std::string& csvPath,
                       const std::string& csvRel) {
+  const Observables o = sim.observe();
+  SnapshotState state{sim.particles(), sim.contacts(),
+                      o.mobileCount ? (o.kineticTranslational + o.kineticRotational) / o.mobileCount : 0.0,
+                      o.maxOverlap};
+  return measureSnapshot(std::move(state), sim.config(), label, time, wallDistance, cfg, zInitial, csvPath, csvRel);
+}
+
+Snapshot measureSnapshot(SnapshotState state, const SceneConfig& scene, const std::string& label, double time,
+                         double wallDistance, const StudyConfig& cfg, const std::vector<double>& zInitial,
+                         const std::string& csvPath, const std::string& csvRel) {
   Snapshot snap;
-  snap.particles = sim.particles();
-  snap.contacts = sim.contacts();
-  const SnapshotView v = makeSnapshotView(snap.particles, snap.contacts, sim.config());
+  snap.particles = std::move(state.particles);
+  snap.contacts = std::move(state.contacts);
+  const SnapshotView v = makeSnapshotView(snap.particles, snap.contacts, scene);
   const double top = baseTop(v);
   const Height h = pileHeight(v);
   const PackingFraction pf = packingFraction(v, top, h.z0);
@@ -162,23 +172,26 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
     cg.spacing = cfg.measure.cg_spacing;
     m.coarseGrained = coarseGrain(v, cg);
   }
-  const Observables o = sim.observe();
-  m.kineticEnergyPerParticle = o.mobileCount ? (o.kineticTranslational + o.kineticRotational) / o.mobileCount : 0.0;
-  m.maxOverlap = o.maxOverlap;
+  m.kineticEnergyPerParticle = state.kineticEnergyPerParticle;
+  m.maxOverlap = state.maxOverlap;
   return snap;
 }
 
 SeriesPoint measureSeriesPoint(const Simulation& sim, const StudyConfig& cfg) {
   const std::vector<ContactRecord> contacts = sim.contacts();
-  const SnapshotView v = makeSnapshotView(sim.particles(), contacts, sim.config());
+  const Observables o = sim.observe();
+  return measureSeriesPoint(makeSnapshotView(sim.particles(), contacts, sim.config()), cfg,
+                            o.mobileMass > 0 ? o.baseLoad / o.mobileMass : NAN);
+}
+
+SeriesPoint measureSeriesPoint(const SnapshotView& v, const StudyConfig& cfg, double apparentMassValue) {
   const double top = baseTop(v);
   const Height h = pileHeight(v);
   StressProfileOptions so;
   so.slabThickness = cfg.measure.slab_thickness;
   const StressProfile sp = stressProfile(v, top, h.z0, so);
   const SaturationStress sat = saturationStress(sp, top, h.z0);
-  const Observables o = sim.observe();
-  return {h.z0, o.mobileMass > 0 ? o.baseLoad / o.mobileMass : NAN, sat.value};
+  return {h.z0, apparentMassValue, sat.value};
 }
 
 DisplacementResult measureDisplacement(const Snapshot& from, const Snapshot& to, const std::string& label,

@@ -34,13 +34,6 @@ nlohmann::json packingKey(const nlohmann::json& cfgJson) {
   return {{"packing", packing}, {"model", cfgJson.at("model")}};
 }
 
-// Replica k of a study: its pour is seeded seed + k; everything else is the study's.
-StudyConfig replicaConfig(const StudyConfig& cfg, int k) {
-  StudyConfig c = cfg;
-  c.packing.seed = cfg.packing.seed + static_cast<uint64_t>(k);
-  return c;
-}
-
 // File names keep the single-replica layout for replica 0.
 std::string replicaPrefix(int k) { return k == 0 ? "" : "replica" + std::to_string(k) + "-"; }
 
@@ -52,6 +45,12 @@ std::string hashHex(const std::string& s) {
 }
 
 }  // namespace
+
+StudyConfig replicaConfig(const StudyConfig& cfg, int k) {
+  StudyConfig c = cfg;
+  c.packing.seed = cfg.packing.seed + static_cast<uint64_t>(k);
+  return c;
+}
 
 std::string configHash(const nlohmann::json& cfgJson) { return hashHex(cfgJson.dump()); }
 

@@ -30,34 +30,6 @@ void addSample(SeriesResult& s, const Simulation& sim, const StudyConfig& cfg, d
   s.phase.push_back(phase);
 }
 
-// Integer step counts for every event of a run, so the schedule has no round-off drift.
-struct Schedule {
-  int64_t moveSteps = 0, seriesSteps = 0;
-  std::vector<int64_t> snapSteps;  // the moving snapshots, sorted
-  // Distances this run's wall does not reach (a slow wall for t_s) are listed in its result:
-  // validate() refuses only those no run of the sweep reaches.
-  std::vector<double> beyondMove;
-};
-
-Schedule scheduleFor(const StudyConfig& cfg, double speed) {
-  const double dt = cfg.model.dt;
-  const double moveTime = cfg.sweep.move_time > 0 ? cfg.sweep.move_time : cfg.sweep.move_distance / std::fabs(speed);
-  // validate() bounds the steps (config_bounds.h); a config built in code that skipped it must
-  // not have llround overflow into a one-step run reported as complete.
-  if (!(moveTime / dt <= 9e18)) throw StudyError("the wall movement of " + std::to_string(moveTime) +
-                                                 " tau does not fit a step count at dt = " + std::to_string(dt));
-  Schedule s;
-  s.moveSteps = std::max<int64_t>(1, std::llround(moveTime / dt));
-  for (double d : cfg.sweep.snapshot_distances) {
-    const int64_t k = std::llround(d / std::fabs(speed) / dt);
-    if (k > 0 && k < s.moveSteps) s.snapSteps.push_back(k);
-    else if (k >= s.moveSteps) s.beyondMove.push_back(d);
-  }
-  std::sort(s.snapSteps.begin(), s.snapSteps.end());
-  s.seriesSteps = std::max<int64_t>(1, std::llround(cfg.measure.series_interval / dt));
-  return s;
-}
-
 // Where a run stands: everything its checkpoint holds besides the simulation.
 struct Position {
   std::string stage = "move";  // "move", then "relax"
@@ -321,6 +293,25 @@ void WallRun::resumeFrom(const PhaseResume& resume) {
 }
 
 }  // namespace
+
+Schedule scheduleFor(const StudyConfig& cfg, double speed) {
+  const double dt = cfg.model.dt;
+  const double moveTime = cfg.sweep.move_time > 0 ? cfg.sweep.move_time : cfg.sweep.move_distance / std::fabs(speed);
+  // validate() bounds the steps (config_bounds.h); a config built in code that skipped it must
+  // not have llround overflow into a one-step run reported as complete.
+  if (!(moveTime / dt <= 9e18)) throw StudyError("the wall movement of " + std::to_string(moveTime) +
+                                                 " tau does not fit a step count at dt = " + std::to_string(dt));
+  Schedule s;
+  s.moveSteps = std::max<int64_t>(1, std::llround(moveTime / dt));
+  for (double d : cfg.sweep.snapshot_distances) {
+    const int64_t k = std::llround(d / std::fabs(speed) / dt);
+    if (k > 0 && k < s.moveSteps) s.snapSteps.push_back(k);
+    else if (k >= s.moveSteps) s.beyondMove.push_back(d);
+  }
+  std::sort(s.snapSteps.begin(), s.snapSteps.end());
+  s.seriesSteps = std::max<int64_t>(1, std::llround(cfg.measure.series_interval / dt));
+  return s;
+}
 
 std::string speedLabel(double speed) {
   char b[32];

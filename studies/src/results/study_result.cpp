@@ -17,6 +17,9 @@ json toJson(const ProvenanceResult& p) {
     j["particle_steps_per_second"] = quantity(p.particleStepsPerSecond, "1/s");
     j["resumes"] = p.resumes;
   }
+  // Only an imported run names its engine; a silodem run is silodem's.
+  if (p.engine != "silodem")
+    j["engine"] = {{"name", p.engine}, {"version", p.engineVersion}, {"ranks", p.ranks}, {"source", p.source}};
   return j;
 }
 
@@ -33,6 +36,13 @@ ProvenanceResult provenanceFromJson(const json& j) {
     p.particleSteps = readMember<int64_t>(j, "particle_steps");
     p.particleStepsPerSecond = readQuantity(j, "particle_steps_per_second");
     p.resumes = readMember<int>(j, "resumes");
+  }
+  if (j.contains("engine")) {
+    const json& e = j.at("engine");
+    p.engine = readMember<std::string>(e, "name");
+    p.engineVersion = readMember<std::string>(e, "version");
+    p.ranks = readMember<int>(e, "ranks");
+    p.source = readMember<std::string>(e, "source");
   }
   return p;
 }

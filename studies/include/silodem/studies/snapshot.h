@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "silodem/engine/simulation.h"
+#include "silodem/studies/measurements.h"
 #include "silodem/studies/results/snapshot_result.h"
 #include "silodem/studies/results/wall_run_result.h"
 #include "silodem/studies/study_config.h"
@@ -24,11 +25,26 @@ Snapshot takeSnapshot(const Simulation& sim, const std::string& label, double ti
                       const StudyConfig& cfg, const std::vector<double>& zInitial, const std::string& csvPath,
                       const std::string& csvRel);
 
+// One state to measure, from an engine or read from another code's dumps (lammps_import.h).
+struct SnapshotState {
+  ParticleArrays particles;
+  std::vector<ContactRecord> contacts;
+  double kineticEnergyPerParticle = 0;  // mobile grains, translational + rotational, mgd
+  double maxOverlap = 0;                // d
+};
+// takeSnapshot's measurements on a given state of the scene `scene`.
+Snapshot measureSnapshot(SnapshotState state, const SceneConfig& scene, const std::string& label, double time,
+                         double wallDistance, const StudyConfig& cfg, const std::vector<double>& zInitial,
+                         const std::string& csvPath, const std::string& csvRel);
+
 // Cheap measurements for the time series: height, apparent mass, saturation stress.
 struct SeriesPoint {
   double z0, apparentMass, saturation;
 };
 SeriesPoint measureSeriesPoint(const Simulation& sim, const StudyConfig& cfg);
+// The same on a state, with its apparent mass measured elsewhere (the engine's base load, or
+// apparentMass() of the same view).
+SeriesPoint measureSeriesPoint(const SnapshotView& v, const StudyConfig& cfg, double apparentMassValue);
 
 // delta z between two snapshots: histogram and (r, z) map.
 DisplacementResult measureDisplacement(const Snapshot& from, const Snapshot& to, const std::string& label,

@@ -38,6 +38,9 @@ struct StudyOptions {
 // packing file: thrown before anything is written when the cached packing is the problem).
 nlohmann::json runStudy(const StudyConfig& cfg, const StudyOptions& options);
 
+// Replica k of a study: its pour is seeded seed + k; everything else is the study's.
+StudyConfig replicaConfig(const StudyConfig& cfg, int k);
+
 // <outDir>/checkpoint.state
 std::string checkpointPath(const std::string& outDir);
 

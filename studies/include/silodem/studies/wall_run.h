@@ -1,7 +1,9 @@
 #pragma once
 // One wall movement: from the packing, move the side wall at v_s for t_s or Delta z, taking
 // snapshots on the way, stop, relax to quiescence, take the final snapshot.
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "silodem/engine/simulation.h"
 #include "silodem/studies/checkpoint.h"
@@ -26,5 +28,17 @@ WallRunOutcome runWall(const StudyConfig& cfg, const EngineState& packing, doubl
                       Checkpointer* checkpoints = nullptr, const PhaseResume* resume = nullptr);
 
 std::string speedLabel(double speed);
+
+// Integer step counts for every event of a run, so the schedule has no round-off drift. The
+// LAMMPS export (lammps_deck.h) writes the same steps.
+struct Schedule {
+  int64_t moveSteps = 0, seriesSteps = 0;
+  std::vector<int64_t> snapSteps;  // the moving snapshots, sorted
+  // Distances this run's wall does not reach (a slow wall for t_s) are listed in its result:
+  // validate() refuses only those no run of the sweep reaches.
+  std::vector<double> beyondMove;
+};
+// Throws StudyError for a movement whose step count does not fit.
+Schedule scheduleFor(const StudyConfig& cfg, double speed);
 
 }  // namespace silodem::studies

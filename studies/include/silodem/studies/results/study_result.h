@@ -28,6 +28,11 @@ struct ProvenanceResult {
   double wallSeconds = kNoValue, particleStepsPerSecond = kNoValue;
   int64_t particleSteps = 0;
   int resumes = 0;
+  // The engine that ran the steps: "silodem", or "LAMMPS" for a run imported from LAMMPS's
+  // dumps (lammps_import.h), with its version line, its MPI ranks and the export folder.
+  std::string engine = "silodem", engineVersion;
+  int ranks = 0;
+  std::string source;
 };
 
 // How the packing was poured (pour.h), as kept in the packing file's header.

@@ -1,0 +1,333 @@
+#include "silodem/studies/lammps_deck.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+
+#include "silodem/studies/atomic_file.h"
+#include "silodem/studies/config_io.h"
+#include "silodem/studies/json_units.h"
+#include "silodem/studies/study.h"
+#include "silodem/studies/wall_run.h"
+
+namespace silodem::studies {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string num(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+std::string num(int64_t x) { return std::to_string(x); }
+
+// kn kt gamma_n gamma_t mu dampflag, as gran/hooke/history and wall/gran take them. LAMMPS
+// damps the tangential motion only with dampflag 1; silodem's gamma_t = 0 is dampflag 0.
+std::string lawArgs(const ContactParams& c, double mu) {
+  return num(c.kn) + " " + num(c.kt) + " " + num(c.gamma_n) + " " + num(c.gamma_t) + " " + num(mu) + " " +
+         (c.gamma_t > 0 ? "1" : "0");
+}
+
+// min(a, b) of two equal-style variables, which LAMMPS's formulas do not have.
+std::string minOf(const std::string& a, const std::string& b) {
+  return "(" + a + "<" + b + ")*" + a + "+(" + a + ">=" + b + ")*" + b;
+}
+
+// The columns of the grain dumps: lammps_import.cpp reads them by these names.
+const char* kGrainColumns =
+    "id type radius mass x y z vx vy vz omegax omegay omegaz "
+    "f_side[1] f_side[2] f_side[3] f_side[4] f_side[5] f_side[6] f_side[7] "
+    "f_floor[1] f_floor[2] f_floor[3] f_floor[4] f_floor[5] f_floor[6] f_floor[7]";
+
+}  // namespace
+
+void checkLammpsExportable(const StudyConfig& cfg) {
+  if (cfg.study == "tradeoff")
+    throw ConfigError("study", "\"tradeoff\"", "pour, upward-sweep or downward-sweep",
+                      "the tradeoff is a grid of small silodem runs, not a wall program LAMMPS could run");
+  if (cfg.study == "pour")
+    throw ConfigError("study", "\"pour\"", "upward-sweep or downward-sweep",
+                      "the pour study has no wall program; the export hands LAMMPS the wall runs");
+  if (cfg.model.contact.law != NormalLaw::Hooke)
+    throw ConfigError("model.law", "\"hertz\"", "\"hooke\"",
+                      "the deck writes gran/hooke/history; silodem's Hertz law is not checked against LAMMPS's");
+}
+
+LammpsRun lammpsRunPlan(const StudyConfig& cfg, double speed, const std::string& tag, int replica) {
+  const Schedule plan = scheduleFor(cfg, speed);
+  LammpsRun r;
+  r.tag = tag;
+  r.replica = replica;
+  r.speed = speed;
+  r.input = "in." + tag;
+  r.data = "packing" + std::to_string(replica) + ".data";
+  r.dumpDir = "dumps/" + tag;
+  r.log = "log." + tag + ".lammps";
+  r.moveSteps = plan.moveSteps;
+  r.seriesSteps = plan.seriesSteps;
+  // silodem checks the kinetic energy every series interval from the stop and gives up once
+  // relax_max_time has passed: after this many intervals.
+  const double interval = static_cast<double>(plan.seriesSteps) * cfg.model.dt;
+  r.relaxChecks = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(cfg.sweep.relax_max_time / interval - 1e-9)));
+  for (size_t k = 0; k < plan.snapSteps.size(); ++k)
+    r.moving.push_back({"moving-" + std::to_string(k + 1), plan.snapSteps[k]});
+  r.beyondMove = plan.beyondMove;
+  return r;
+}
+
+std::string lammpsDataText(const ParticleArrays& p, double cylinderRadius, double floorZ, const std::string& title) {
+  double zTop = floorZ;
+  for (size_t i = 0; i < p.size(); ++i) zTop = std::max(zTop, p.pos[i].z + p.radius[i]);
+  const double R = cylinderRadius + 1;
+  std::string s = title + "\n\n" + std::to_string(p.size()) + " atoms\n2 atom types\n\n" + num(-R) + " " + num(R) +
+                  " xlo xhi\n" + num(-R) + " " + num(R) + " ylo yhi\n" + num(floorZ - 1) + " " + num(zTop + 10) +
+                  " zlo zhi\n\nAtoms # sphere\n\n";
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double d = 2 * p.radius[i];
+    const double density = p.mass[i] / (M_PI / 6 * d * d * d);
+    s += std::to_string(p.id[i] + 1) + " " + (p.immobile[i] ? "2" : "1") + " " + num(d) + " " + num(density) + " " +
+         num(p.pos[i].x) + " " + num(p.pos[i].y) + " " + num(p.pos[i].z) + "\n";
+  }
+  s += "\nVelocities\n\n";
+  for (size_t i = 0; i < p.size(); ++i)
+    s += std::to_string(p.id[i] + 1) + " " + num(p.vel[i].x) + " " + num(p.vel[i].y) + " " + num(p.vel[i].z) + " " +
+         num(p.omega[i].x) + " " + num(p.omega[i].y) + " " + num(p.omega[i].z) + "\n";
+  return s;
+}
+
+std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool preload) {
+  const ContactParams& c = cfg.model.contact;
+  const double dt = cfg.model.dt;
+  const int64_t M = run.moveSteps, S = run.seriesSteps, end = run.lastStep();
+  std::string s;
+  auto line = [&s](const std::string& l) { s += l + "\n"; };
+  line("# silodem export: " + cfg.study + ", " + run.tag + " (replica " + std::to_string(run.replica) +
+       "), v_s = " + num(run.speed) + " d/tau. Generated; see README and manifest.json.");
+  line("units lj\natom_style sphere\ndimension 3\nboundary f f m\nnewton off\ncomm_modify vel yes");
+  line("read_data " + run.data);
+  line("group base type 2\ngroup mobile subtract all base");
+  line("neighbor " + num(cfg.model.skin) + " bin");
+  line("neigh_modify delay 0 every 1 check yes exclude type 2 2");
+  line("pair_style gran/hooke/history " + lawArgs(c, c.mu));
+  line("pair_coeff * *");
+  line("timestep " + num(dt));
+  line("fix frz base freeze");
+  line("fix integrate mobile nve/sphere");
+  line("fix g mobile gravity 1.0 vector 0 0 -1");
+  line("fix floor mobile wall/gran hooke/history " + lawArgs(c, c.mu_wall) + " zplane 0.0 NULL contacts");
+  // The side wall: a cylinder region displaced by v_s dt min(step, M - 1), so that its
+  // velocity in the forces of step n is v_s for n = 1 .. M - 1 and zero after, as silodem's
+  // wall program gives at t_n = n dt < M dt.
+  const std::string o = "step";
+  const int64_t C = std::max<int64_t>(0, M - 1);
+  line("variable zw equal \"" + num(run.speed * dt) + "*(" + o + ">0)*((" + o + "<" + num(C) + ")*" + o + "+(" + o +
+       ">=" + num(C) + ")*" + num(C) + ")\"");
+  line("region can cylinder z 0 0 " + num(cfg.packing.radius) + " INF INF side in move NULL NULL v_zw units box");
+  line("fix side mobile wall/gran/region hooke/history " + lawArgs(c, c.mu_wall) + " region can contacts");
+  line("compute kem mobile ke\ncompute rot mobile erotate/sphere");
+  line("variable keg equal (c_kem+c_rot)/count(mobile)");
+  line("thermo_style custom step time v_keg\nthermo_modify norm no lost error\nthermo " + num(S));
+  if (preload) {
+    const int64_t steps = std::max<int64_t>(1, std::llround(cfg.packing.settle_max_time / dt));
+    line("# Preload: the springs of the packing's contacts are not in the data file; settle again.");
+    line("fix preload all halt " + num(S) + " v_keg <= " + num(cfg.packing.settle_threshold) + " error continue");
+    line("run " + num(steps));
+    line("unfix preload");
+    line("reset_timestep 0");
+  }
+  line("compute pl all pair/local dist force fx fy fz p1 p2 p3 p4");
+  line("compute pp all property/local patom1 patom2");
+  // The next dump step after `step`: the next snapshot (moving ones, then the stop) or series
+  // sample (every S steps while moving, then every S steps from the stop), whichever comes first.
+  std::vector<int64_t> snaps;
+  for (const auto& m : run.moving) snaps.push_back(m.second);
+  snaps.push_back(M);
+  std::string next;
+  int64_t previous = 0;
+  for (int64_t k : snaps) {
+    next += "(step>=" + num(previous) + ")*(step<" + num(k) + ")*" + num(k) + "+";
+    previous = k;
+  }
+  const int64_t beyond = end + S;
+  next += "(step>=" + num(M) + ")*" + num(beyond);
+  line("variable snapnext equal \"" + next + "\"");
+  line("variable a equal (floor(step/" + num(S) + ")+1)*" + num(S));
+  line("variable sernext equal \"(step<" + num(M) + ")*((v_a<=" + num(M) + ")*v_a+(v_a>" + num(M) + ")*" +
+       num(M + S) + ")+(step>=" + num(M) + ")*(" + num(M) + "+(floor((step-" + num(M) + ")/" + num(S) + ")+1)*" +
+       num(S) + ")\"");
+  line("variable nxt equal \"" + minOf("v_snapnext", "v_sernext") + "\"");
+  line("dump grains all custom 1 " + run.dumpDir + "/grains.*.dump " + kGrainColumns);
+  line("dump_modify grains every v_nxt first yes format float %.17g");
+  line("dump pairs all local 1 " + run.dumpDir + "/pairs.*.dump c_pp[1] c_pp[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4] "
+       "c_pl[5] c_pl[6] c_pl[7] c_pl[8] c_pl[9]");
+  line("dump_modify pairs every v_nxt first yes format float %.17g");
+  // silodem's relaxation checks: at the stop and every S steps after it, ending when the
+  // kinetic energy per grain is at the threshold or below.
+  line("variable settled equal \"(step>=" + num(M) + ")*(((step-" + num(M) + ")%" + num(S) + ")==0)*(v_keg<=" +
+       num(cfg.sweep.relax_threshold) + ")\"");
+  line("fix relaxed all halt " + num(std::gcd(M, S)) + " v_settled > 0.5 error continue");
+  line("run " + num(end));
+  return s;
+}
+
+nlohmann::json toJson(const LammpsManifest& m) {
+  nlohmann::json j = {{"format", "silodem-lammps-export"},
+                      {"version", m.version},
+                      {"study", m.study},
+                      {"preset", m.preset},
+                      {"config", m.config},
+                      {"preload", m.preload},
+                      {"silodem_version", m.silodemVersion},
+                      {"silodem_commit", m.silodemCommit},
+                      {"packings", nlohmann::json::array()},
+                      {"runs", nlohmann::json::array()}};
+  for (const LammpsPacking& p : m.packings) {
+    nlohmann::json e = {{"replica", p.replica}, {"seed", p.seed}, {"data", p.data}, {"n_mobile", p.nMobile},
+                        {"n_base", p.nBase}};
+    if (p.pour) e["pour"] = toJson(*p.pour);
+    j["packings"].push_back(e);
+  }
+  for (const LammpsRun& r : m.runs) {
+    nlohmann::json moving = nlohmann::json::array();
+    for (const auto& [label, step] : r.moving) moving.push_back({{"label", label}, {"step", step}});
+    j["runs"].push_back({{"tag", r.tag},
+                         {"replica", r.replica},
+                         {"speed", r.speed},
+                         {"input", r.input},
+                         {"data", r.data},
+                         {"dump_dir", r.dumpDir},
+                         {"log", r.log},
+                         {"move_steps", r.moveSteps},
+                         {"series_steps", r.seriesSteps},
+                         {"relax_checks", r.relaxChecks},
+                         {"moving_snapshots", moving},
+                         {"snapshot_distances_beyond_move", r.beyondMove}});
+  }
+  return j;
+}
+
+LammpsManifest lammpsManifestFromJson(const nlohmann::json& j) {
+  LammpsManifest m;
+  try {
+    if (j.at("format") != "silodem-lammps-export")
+      throw ResultFormatError("\"format\" is " + j.at("format").dump() + ", not \"silodem-lammps-export\"");
+    m.version = j.at("version").get<int>();
+    if (m.version != kLammpsManifestVersion)
+      throw ResultFormatError("manifest version " + std::to_string(m.version) + "; this build reads version " +
+                              std::to_string(kLammpsManifestVersion));
+    m.study = j.at("study").get<std::string>();
+    m.preset = j.at("preset").get<std::string>();
+    m.config = j.at("config");
+    m.preload = j.at("preload").get<bool>();
+    m.silodemVersion = j.at("silodem_version").get<std::string>();
+    m.silodemCommit = j.at("silodem_commit").get<std::string>();
+    for (const nlohmann::json& e : j.at("packings")) {
+      LammpsPacking p;
+      p.replica = e.at("replica").get<int>();
+      p.seed = e.at("seed").get<uint64_t>();
+      p.data = e.at("data").get<std::string>();
+      p.nMobile = e.at("n_mobile").get<int64_t>();
+      p.nBase = e.at("n_base").get<int64_t>();
+      if (e.contains("pour")) p.pour = pourInfoFromJson(e.at("pour"));
+      m.packings.push_back(p);
+    }
+    for (const nlohmann::json& e : j.at("runs")) {
+      LammpsRun r;
+      r.tag = e.at("tag").get<std::string>();
+      r.replica = e.at("replica").get<int>();
+      r.speed = e.at("speed").get<double>();
+      r.input = e.at("input").get<std::string>();
+      r.data = e.at("data").get<std::string>();
+      r.dumpDir = e.at("dump_dir").get<std::string>();
+      r.log = e.at("log").get<std::string>();
+      r.moveSteps = e.at("move_steps").get<int64_t>();
+      r.seriesSteps = e.at("series_steps").get<int64_t>();
+      r.relaxChecks = e.at("relax_checks").get<int64_t>();
+      for (const nlohmann::json& s : e.at("moving_snapshots"))
+        r.moving.push_back({s.at("label").get<std::string>(), s.at("step").get<int64_t>()});
+      r.beyondMove = e.at("snapshot_distances_beyond_move").get<std::vector<double>>();
+      if (r.moveSteps < 1 || r.seriesSteps < 1 || r.relaxChecks < 0 || r.replica < 0)
+        throw ResultFormatError("run " + r.tag + " has step counts out of range");
+      m.runs.push_back(r);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw ResultFormatError(std::string("incomplete manifest: ") + e.what());
+  }
+  return m;
+}
+
+namespace {
+
+std::string readmeText(const LammpsManifest& m) {
+  std::string runs;
+  for (const LammpsRun& r : m.runs) runs += " " + r.tag;
+  std::string s =
+      "A silodem " + m.study + " study (preset " + m.preset + ") as LAMMPS input, written by `silodem export lammps`.\n\n"
+      "Run every wall run from this folder, e.g. on 64 ranks (each run is independent: one job each on a cluster):\n\n"
+      "    for r in" + runs + "; do mpirun -np 64 lmp -in in.$r -log log.$r.lammps; done\n\n"
+      "Then measure them with silodem (the same measurements, result.json, figures and report as a silodem run):\n\n"
+      "    silodem import lammps . --out RESULT_FOLDER\n\n"
+      "Files:\n"
+      "- packing<k>.data: replica k's packing poured by silodem (type 1 mobile, type 2 the fixed base;\n"
+      "  LAMMPS id = silodem id + 1).\n"
+      "- in.<tag>: one wall run: the model, the floor, the moving side wall, the relaxation, the dumps.\n"
+      "- dumps/<tag>/grains.<step>.dump and pairs.<step>.dump: written by LAMMPS at every snapshot and\n"
+      "  series step (step 0 is the start of the wall program).\n"
+      "- manifest.json: which step is which snapshot, and the config; import reads it.\n\n"
+      "The deck (see the comments in each in.<tag>):\n"
+      "- pair_style gran/hooke/history and wall/gran with the config's k_n, k_t, gamma_n, gamma_t, mu, mu_w.\n"
+      "- The side wall is one wall/gran/region fix for the whole run: re-issuing a wall fix resets its\n"
+      "  springs, which would release the stress the wall locks in when it stops.\n";
+  if (m.preload)
+    s += "- The packing's tangential springs cannot go into a data file, so it first settles again in LAMMPS\n"
+         "  (wall at rest) to the pour's kinetic-energy threshold; step 0 is after that.\n";
+  s += "- One `run` for move and relaxation, ended by `fix halt` at silodem's relaxation checks.\n";
+  return s;
+}
+
+}  // namespace
+
+void exportLammps(const StudyConfig& cfg, const std::vector<EngineState>& packings,
+                  const std::vector<std::optional<PourInfo>>& pours, const std::string& outDir,
+                  const LammpsExportOptions& options) {
+  checkLammpsExportable(cfg);
+  LammpsManifest m;
+  m.study = cfg.study;
+  m.preset = cfg.preset;
+  m.config = toJson(cfg);
+  m.preload = options.preload;
+  m.silodemVersion = options.silodemVersion;
+  m.silodemCommit = options.silodemCommit;
+  const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();
+  for (size_t k = 0; k < packings.size(); ++k) {
+    const StudyConfig kCfg = replicaConfig(cfg, static_cast<int>(k));
+    const ParticleArrays& p = packings[k].particles;
+    LammpsPacking pk;
+    pk.replica = static_cast<int>(k);
+    pk.seed = kCfg.packing.seed;
+    pk.data = "packing" + std::to_string(k) + ".data";
+    for (uint8_t im : p.immobile) (im ? pk.nBase : pk.nMobile) += 1;
+    if (k < pours.size()) pk.pour = pours[k];
+    writeFileAtomic(outDir + "/" + pk.data,
+                    lammpsDataText(p, cfg.packing.radius, 0.0,
+                                   "silodem packing, replica " + std::to_string(k) + ", seed " +
+                                       std::to_string(pk.seed) + ": type 1 mobile, type 2 base"));
+    m.packings.push_back(pk);
+    for (size_t j = 0; j < speeds; ++j) {
+      const std::string tag = (k == 0 ? "" : "replica" + std::to_string(k) + "-") + "run" + std::to_string(j);
+      const LammpsRun run = lammpsRunPlan(kCfg, cfg.sweep.speeds[j], tag, static_cast<int>(k));
+      fs::create_directories(outDir + "/" + run.dumpDir);
+      writeFileAtomic(outDir + "/" + run.input, lammpsRunInput(kCfg, run, options.preload));
+      m.runs.push_back(run);
+    }
+  }
+  writeFileAtomic(outDir + "/" + kLammpsManifestName, toJson(m).dump(1) + "\n");
+  writeFileAtomic(outDir + "/README", readmeText(m));
+}
+
+}  // namespace silodem::studies
