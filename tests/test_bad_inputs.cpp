@@ -24,6 +24,7 @@
 
 #include "silodem/studies/checkpoint.h"
 #include "silodem/studies/config_io.h"
+#include "silodem/studies/lammps_deck.h"
 #include "silodem/studies/results/study_result.h"
 
 extern char** environ;
@@ -133,6 +134,35 @@ std::function<void(const fs::path&)> lockedFolder(const std::function<void(const
     gHeldLock = ::open((d / "run").c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     ::flock(gHeldLock, LOCK_EX);
   };
+}
+
+// An export folder as `silodem export lammps` writes it for the tiny upward sweep (one run of
+// 50,000 steps), with `config` as its config and the given dump files (path -> bytes).
+std::function<void(const fs::path&)> exportFolder(const json& config, const std::map<std::string, std::string>& dumps) {
+  return [=](const fs::path& d) {
+    const StudyConfig cfg = presetConfig("upward-sweep", "tiny");
+    LammpsManifest m;
+    m.study = "upward-sweep";
+    m.preset = "tiny";
+    m.config = config;
+    m.packings.push_back({0, 1, "packing0.data", 2, 1, std::nullopt});
+    m.runs.push_back(lammpsRunPlan(cfg, 0.1, "run0", 0));
+    put(d / "exp" / "manifest.json", toJson(m).dump(1));
+    for (const auto& [path, bytes] : dumps) put(d / "exp" / path, bytes);
+  };
+}
+
+// A grain dump of three atoms at step `step`, in the export's columns; `rows` replaces the body.
+std::string grainDump(int step, const std::string& rows = "") {
+  std::string s = "ITEM: TIMESTEP\n" + std::to_string(step) +
+                  "\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS ff ff mm\n-4 4\n-4 4\n-1 20\nITEM: ATOMS id type radius mass "
+                  "x y z vx vy vz omegax omegay omegaz f_side[1] f_side[2] f_side[3] f_side[4] f_side[5] f_side[6] "
+                  "f_side[7] f_floor[1] f_floor[2] f_floor[3] f_floor[4] f_floor[5] f_floor[6] f_floor[7]\n";
+  if (!rows.empty()) return s + rows;
+  for (int id = 1; id <= 3; ++id)
+    s += std::to_string(id) + (id == 1 ? " 2" : " 1") + " 0.5 1 0 0 " + std::to_string(0.5 + id) +
+         " 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n";
+  return s;
 }
 
 // ---- The table --------------------------------------------------------------------------------
@@ -405,6 +435,47 @@ std::vector<Case> cases() {
        goodRenderFolderWith([](const fs::path& d) { put(d / "run" / "figures", "x"); })},
       {"render_in_use", {"render", "run"}, 2, "another silodem process",
        lockedFolder(goodRenderFolderWith([](const fs::path&) {}))},
+      // export and import of LAMMPS decks
+      {"export_tradeoff", {"export", "lammps", "tradeoff", "--preset", "tiny", "--out", "deck"}, 2, "tradeoff"},
+      {"export_pour", {"export", "lammps", "pour", "--preset", "tiny", "--out", "deck"}, 2, "pour"},
+      {"export_hertz", {"export", "lammps", "upward-sweep", "--preset", "tiny", "--set", "model.law=hertz", "--out", "deck"},
+       2, "model.law"},
+      {"export_bad_set", {"export", "lammps", "upward-sweep", "--preset", "tiny", "--set", "model.kn=0", "--out", "deck"},
+       2, "model.kn"},
+      {"export_no_out", {"export", "lammps", "upward-sweep", "--preset", "tiny"}, 2, "--out"},
+      {"import_no_folder", {"import", "lammps", "{dir}/none", "--out", "out"}, 2, "manifest.json: missing"},
+      {"import_manifest_garbage", {"import", "lammps", "exp", "--out", "out"}, 2, "manifest.json",
+       [](const fs::path& d) { put(d / "exp" / "manifest.json", "{\"format\": "); }},
+      {"import_manifest_other_format", {"import", "lammps", "exp", "--out", "out"}, 2, "format",
+       [](const fs::path& d) { put(d / "exp" / "manifest.json", R"({"format": "other", "version": 1})"); }},
+      {"import_manifest_bad_config", {"import", "lammps", "exp", "--out", "out"}, 2, "model.dt", exportFolder([] {
+         json c = configOf("upward-sweep");
+         c["model"]["dt"] = -1;
+         return c;
+       }(), {})},
+      {"import_no_dumps", {"import", "lammps", "exp", "--out", "out"}, 2, "no dump of its stop",
+       exportFolder(configOf("upward-sweep"), {})},
+      {"import_dump_truncated", {"import", "lammps", "exp", "--out", "out"}, 2, "grains.0.dump:",
+       exportFolder(configOf("upward-sweep"),
+                    {{"dumps/run0/grains.0.dump", grainDump(0, "1 2 0.5 1 0 0 1.5\n")},
+                     {"dumps/run0/pairs.0.dump", ""},
+                     {"dumps/run0/grains.50000.dump", grainDump(50000)}})},
+      {"import_dump_nan", {"import", "lammps", "exp", "--out", "out"}, 2, "not a finite number",
+       exportFolder(configOf("upward-sweep"),
+                    {{"dumps/run0/grains.0.dump",
+                      grainDump(0, "1 2 0.5 1 0 0 1.5 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
+                                   "2 1 0.5 1 nan 0 2.5 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
+                                   "3 1 0.5 1 0 0 3.5 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n")},
+                     {"dumps/run0/pairs.0.dump", ""},
+                     {"dumps/run0/grains.50000.dump", grainDump(50000)}})},
+      {"import_pairs_missing", {"import", "lammps", "exp", "--out", "out"}, 2, "pairs.0.dump: missing",
+       exportFolder(configOf("upward-sweep"),
+                    {{"dumps/run0/grains.0.dump", grainDump(0)}, {"dumps/run0/grains.50000.dump", grainDump(50000)}})},
+      {"import_out_not_empty", {"import", "lammps", "exp", "--out", "out"}, 2, "not empty",
+       [](const fs::path& d) {
+         exportFolder(configOf("upward-sweep"), {{"dumps/run0/grains.0.dump", grainDump(0)}})(d);
+         put(d / "out" / "notes.txt", "mine");
+       }},
       // bench options
       {"bench_n_zero", {"bench", "--n", "0"}, 2, "--n"},
       {"bench_n_negative", {"bench", "--n", "-1"}, 2, "--n"},

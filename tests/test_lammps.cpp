@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <random>
@@ -31,6 +32,8 @@
 #include "silodem/studies/lammps_dump.h"
 #include "silodem/studies/lammps_import.h"
 #include "silodem/studies/scene_setup.h"
+#include "silodem/studies/scenes.h"
+#include "silodem/studies/wall_run.h"
 #include "silodem/studies/snapshot.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/study.h"
@@ -371,6 +374,121 @@ TEST(LammpsDeck, AnExportedRunStepsAsSilodemStepsTheSameState) {
   EXPECT_EQ(compared, run.lastStep() / run.seriesSteps + 1);
   EXPECT_EQ(measured, static_cast<int64_t>(snapshotAt.size()));
   EXPECT_GT(slowest, 1e-4) << "the grains must move, or the comparison shows nothing";
+  std::error_code ec;
+  if (!HasFailure()) fs::remove_all(dir, ec);
+}
+
+namespace {
+
+// silodem's counterpart of the deck's preload: the packing without its springs, settled again
+// with the wall at rest, checked every `every` steps against the pour's threshold as LAMMPS's
+// fix halt does; the wall program then starts at time 0. `nudge` moves one grain (d) to give
+// another realisation of the same protocol.
+EngineState preloaded(const studies::StudyConfig& cfg, const EngineState& packing, int64_t every, double nudge) {
+  EngineState st = packing;
+  st.pairSprings.clear();
+  for (Vec3& s : st.sideWallSprings) s = {};
+  for (Vec3& s : st.floorSprings) s = {};
+  for (size_t i = 0; i < st.particles.size(); ++i)
+    if (!st.particles.immobile[i]) {
+      st.particles.pos[i].x += nudge;
+      break;
+    }
+  Simulation sim(studies::sceneFor(cfg));
+  sim.loadState(st);
+  sim.refreshForces();
+  const int64_t most = std::llround(cfg.packing.settle_max_time / cfg.model.dt);
+  for (int64_t k = 0; k < most; k += every) {
+    EXPECT_TRUE(sim.step(every));
+    if (studies::kineticEnergyPerParticle(sim) <= cfg.packing.settle_threshold) break;
+  }
+  EngineState out = sim.saveState();
+  out.time = 0;
+  out.programStart = 0;
+  return out;
+}
+
+}  // namespace
+
+TEST(LammpsDeck, TheTinyUpwardSweepRunByLammpsAgreesWithSilodemWithinTheNoise) {
+  // The study end to end: exported (with the preload), run by LAMMPS, imported, against silodem
+  // running the same protocol from the same packing. After the preload the two runs are two
+  // realisations of one chaotic process, not one trajectory, so they agree only as well as two
+  // silodem runs from states 1e-9 d apart do: the bounds are from those (see below).
+  if (!haveLmp()) GTEST_SKIP() << "lmp not found (Debian's lammps, installed by build.sh)";
+  const fs::path dir = freshDir("study");
+  const studies::StudyConfig cfg =
+      studies::resolveConfig("upward-sweep", "tiny", "", {"packing.replicas=1"}).config;
+  std::optional<studies::PourInfo> pour;
+  const EngineState packing = pouredPacking(cfg, dir / "cache", &pour);
+  studies::exportLammps(cfg, {packing}, {pour}, dir.string(), {});
+  const studies::LammpsManifest m =
+      studies::lammpsManifestFromJson(nlohmann::json::parse(studies::readFile((dir / "manifest.json").string())));
+  ASSERT_EQ(m.runs.size(), 1u);
+  runLmp(dir, m.runs[0].input, m.runs[0].log);
+  const studies::StudyResult lmp =
+      studies::studyResultFromJson(studies::importLammps(dir.string(), (dir / "imported").string(), {"t", "t", "t"}));
+  ASSERT_EQ(lmp.runs.size(), 1u);
+
+  auto snap = [](const studies::WallRunResult& r, const std::string& label) {
+    for (const studies::SnapshotResult& s : r.snapshots)
+      if (s.label == label) return s;
+    ADD_FAILURE() << "no snapshot " << label;
+    return studies::SnapshotResult{};
+  };
+  // The mean of a series over the move, past its first 0.1 d (the series, 10 samples, is far
+  // less noisy than one snapshot of a moving pile).
+  auto moveMean = [](const studies::WallRunResult& r, const std::vector<double>& v) {
+    double sum = 0;
+    int n = 0;
+    for (size_t k = 0; k < v.size(); ++k)
+      if (r.series.phase[k] == "move" && std::fabs(r.series.wallDistance[k]) > 0.1) sum += v[k], ++n;
+    return n ? sum / n : NAN;
+  };
+  struct Quantity {
+    const char* name;
+    std::function<double(const studies::WallRunResult&)> of;
+  };
+  const std::vector<Quantity> quantities = {
+      {"apparent mass over the move", [&](const studies::WallRunResult& r) { return moveMean(r, r.series.apparentMass); }},
+      {"saturation stress over the move",
+       [&](const studies::WallRunResult& r) { return moveMean(r, r.series.saturationStress); }},
+      {"apparent mass at the stop", [&](const studies::WallRunResult& r) { return snap(r, "stop").apparentMass; }},
+      {"apparent mass relaxed", [&](const studies::WallRunResult& r) { return snap(r, "relaxed").apparentMass; }},
+      {"saturation stress relaxed", [&](const studies::WallRunResult& r) { return snap(r, "relaxed").saturationStress; }},
+      {"Janssen kappa relaxed", [&](const studies::WallRunResult& r) { return snap(r, "relaxed").janssen.kappa; }},
+  };
+  // Four silodem realisations: the packing without springs, nudged by 0 to 3e-9 d, preloaded.
+  const int K = 4;
+  std::vector<studies::WallRunResult> ours;
+  fs::create_directories(dir / "ours" / "snapshots");
+  for (int k = 0; k < K; ++k) {
+    const EngineState start = preloaded(cfg, packing, m.runs[0].seriesSteps, 1e-9 * k);
+    ours.push_back(studies::runWall(cfg, start, cfg.sweep.speeds[0], (dir / "ours").string(), "run0", {}).run);
+  }
+  // Before the wall moves both codes have preloaded the same state for 10,000 steps: one
+  // trajectory still, to round-off grown over those steps (measured: equal to 4 digits).
+  for (const char* what : {"apparent mass", "saturation stress"}) {
+    const bool mass = std::string(what) == "apparent mass";
+    const double a = mass ? snap(ours[0], "start").apparentMass : snap(ours[0], "start").saturationStress;
+    const double b = mass ? snap(lmp.runs[0], "start").apparentMass : snap(lmp.runs[0], "start").saturationStress;
+    EXPECT_NEAR(b / a, 1.0, 0.01) << "start: " << what;
+  }
+  // After it they are realisations of one process. LAMMPS's value must lie within 4 standard
+  // deviations of silodem's spread (times sqrt(1 + 1/K) for a new draw against a mean of K).
+  // Measured: LAMMPS was 0.1 to 2.1 of their deviations away (1.0 to 1.3 with six realisations).
+  for (const Quantity& q : quantities) {
+    double mean = 0, var = 0;
+    for (const auto& r : ours) mean += q.of(r) / K;
+    for (const auto& r : ours) var += (q.of(r) - mean) * (q.of(r) - mean) / (K - 1);
+    const double sd = std::sqrt(var), theirs = q.of(lmp.runs[0]);
+    std::printf("%-32s silodem %.4f +- %.4f (sd of %d), LAMMPS %.4f: %.2f sd\n", q.name, mean, sd, K, theirs,
+                std::fabs(theirs - mean) / sd);
+    EXPECT_GT(sd, 0) << q.name << ": the realisations must differ";
+    EXPECT_LE(std::fabs(theirs - mean), 4 * sd * std::sqrt(1.0 + 1.0 / K)) << q.name;
+  }
+  EXPECT_EQ(lmp.provenance.engine, "LAMMPS");
+  EXPECT_TRUE(lmp.runs[0].relaxedToThreshold);
   std::error_code ec;
   if (!HasFailure()) fs::remove_all(dir, ec);
 }

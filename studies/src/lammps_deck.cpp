@@ -122,11 +122,13 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool pr
   line("fix floor mobile wall/gran hooke/history " + lawArgs(c, c.mu_wall) + " zplane 0.0 NULL contacts");
   // The side wall: a cylinder region displaced by v_s dt min(step, M - 1), so that its
   // velocity in the forces of step n is v_s for n = 1 .. M - 1 and zero after, as silodem's
-  // wall program gives at t_n = n dt < M dt.
-  const std::string o = "step";
+  // wall program gives at t_n = n dt < M dt. It is at rest during the preload: the formula
+  // replaces the zero after it (an equal-style variable may be redefined; the region reads it
+  // each step).
   const int64_t C = std::max<int64_t>(0, M - 1);
-  line("variable zw equal \"" + num(run.speed * dt) + "*(" + o + ">0)*((" + o + "<" + num(C) + ")*" + o + "+(" + o +
-       ">=" + num(C) + ")*" + num(C) + ")\"");
+  const std::string moving = "variable zw equal \"" + num(run.speed * dt) + "*(step>0)*((step<" + num(C) +
+                             ")*step+(step>=" + num(C) + ")*" + num(C) + ")\"";
+  line(preload ? "variable zw equal 0" : moving);
   line("region can cylinder z 0 0 " + num(cfg.packing.radius) + " INF INF side in move NULL NULL v_zw units box");
   line("fix side mobile wall/gran/region hooke/history " + lawArgs(c, c.mu_wall) + " region can contacts");
   line("compute kem mobile ke\ncompute rot mobile erotate/sphere");
@@ -134,11 +136,12 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool pr
   line("thermo_style custom step time v_keg\nthermo_modify norm no lost error\nthermo " + num(S));
   if (preload) {
     const int64_t steps = std::max<int64_t>(1, std::llround(cfg.packing.settle_max_time / dt));
-    line("# Preload: the springs of the packing's contacts are not in the data file; settle again.");
+    line("# Preload: the springs of the packing's contacts are not in the data file; settle again, wall at rest.");
     line("fix preload all halt " + num(S) + " v_keg <= " + num(cfg.packing.settle_threshold) + " error continue");
     line("run " + num(steps));
     line("unfix preload");
     line("reset_timestep 0");
+    line(moving);
   }
   line("compute pl all pair/local dist force fx fy fz p1 p2 p3 p4");
   line("compute pp all property/local patom1 patom2");

@@ -7,6 +7,8 @@
 #include <map>
 #include <regex>
 
+#include <unistd.h>
+
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/folder_lock.h"
 #include "silodem/studies/json_units.h"
@@ -235,55 +237,80 @@ nlohmann::json importLammps(const std::string& exportDir, const std::string& out
   if (m.packings.empty() || m.runs.empty())
     throw LammpsImportError(manifestPath + ": lists no packing or no run");
 
-  fs::create_directories(outDir + "/snapshots");
-  const FolderLock lock(outDir);
+  // Nothing half-written: the import goes to a hidden folder beside outDir, renamed to it at
+  // the end and removed if anything is refused on the way.
+  std::error_code ec;
+  if (fs::exists(outDir, ec) && !fs::is_empty(outDir, ec))
+    throw LammpsImportError(outDir + ": exists and is not empty; import into a new folder");
+  const fs::path out = fs::absolute(outDir).lexically_normal();
+  const fs::path parent = out.parent_path();
+  const bool parentExisted = fs::exists(parent, ec);
+  const std::string work = (parent / ("." + out.filename().string() + ".importing-" + std::to_string(::getpid()))).string();
+  auto cleanUp = [&] {
+    fs::remove_all(work, ec);
+    if (!parentExisted) fs::remove(parent, ec);  // only if still empty
+  };
   StudyResult result;
-  result.study = m.study;
-  result.preset = m.preset;
-  result.config = m.config;
-  ProvenanceResult& prov = result.provenance;
-  prov.version = provenance.version;
-  prov.commit = provenance.commit;
-  prov.buildType = provenance.buildType;
-  prov.threads = 1;
-  prov.startTime = isoNow();
-  prov.engine = "LAMMPS";
-  prov.source = fs::absolute(exportDir).lexically_normal().string();
-  result.replicas = static_cast<int>(m.packings.size());
-  double seconds = 0;
-  int64_t particleSteps = 0;
-  for (const LammpsPacking& pk : m.packings) {
-    const StudyConfig kCfg = replicaConfig(cfg, pk.replica);
-    bool first = true;
-    for (const LammpsRun& run : m.runs) {
-      if (run.replica != pk.replica) continue;
-      ImportedRun r = importRun(kCfg, run, exportDir, outDir, pk.nMobile + pk.nBase);
-      if (first) {
-        result.packings.push_back(PackingResult{pk.replica, pk.seed,
-                                                fs::absolute(exportDir + "/" + pk.data).lexically_normal().string(),
-                                                pk.nMobile, pk.nBase, pk.pour, r.start.measured});
-        first = false;
+  try {
+    fs::create_directories(work + "/snapshots");
+    const FolderLock lock(work);
+    result.study = m.study;
+    result.preset = m.preset;
+    result.config = m.config;
+    ProvenanceResult& prov = result.provenance;
+    prov.version = provenance.version;
+    prov.commit = provenance.commit;
+    prov.buildType = provenance.buildType;
+    prov.threads = 1;
+    prov.startTime = isoNow();
+    prov.engine = "LAMMPS";
+    prov.source = fs::absolute(exportDir).lexically_normal().string();
+    result.replicas = static_cast<int>(m.packings.size());
+    double seconds = 0;
+    int64_t particleSteps = 0;
+    for (const LammpsPacking& pk : m.packings) {
+      const StudyConfig kCfg = replicaConfig(cfg, pk.replica);
+      bool first = true;
+      for (const LammpsRun& run : m.runs) {
+        if (run.replica != pk.replica) continue;
+        ImportedRun r = importRun(kCfg, run, exportDir, work, pk.nMobile + pk.nBase);
+        if (first) {
+          result.packings.push_back(PackingResult{pk.replica, pk.seed,
+                                                  fs::absolute(exportDir + "/" + pk.data).lexically_normal().string(),
+                                                  pk.nMobile, pk.nBase, pk.pour, r.start.measured});
+          first = false;
+        }
+        result.runs.push_back(std::move(r.run));
+        result.runReplica.push_back(pk.replica);
+        result.summaries.push_back(r.summary);
+        const LogFacts log = readLog(exportDir + "/" + run.log);
+        if (prov.engineVersion.empty()) prov.engineVersion = log.version;
+        prov.ranks = std::max(prov.ranks, log.ranks);
+        seconds += log.loopSeconds;
+        particleSteps += log.particleSteps;
       }
-      result.runs.push_back(std::move(r.run));
-      result.runReplica.push_back(pk.replica);
-      result.summaries.push_back(r.summary);
-      const LogFacts log = readLog(exportDir + "/" + run.log);
-      if (prov.engineVersion.empty()) prov.engineVersion = log.version;
-      prov.ranks = std::max(prov.ranks, log.ranks);
-      seconds += log.loopSeconds;
-      particleSteps += log.particleSteps;
+      if (first) throw LammpsImportError(manifestPath + ": replica " + std::to_string(pk.replica) + " has no run");
     }
-    if (first) throw LammpsImportError(manifestPath + ": replica " + std::to_string(pk.replica) + " has no run");
+    if (prov.engineVersion.empty()) prov.engineVersion = "unknown (no LAMMPS log found)";
+    summarize(result);
+    result.complete = true;
+    prov.endTime = isoNow();
+    prov.wallSeconds = seconds;
+    prov.particleSteps = particleSteps;
+    prov.particleStepsPerSecond = seconds > 0 ? particleSteps / seconds : 0.0;
+  } catch (...) {
+    cleanUp();
+    throw;
   }
-  if (prov.engineVersion.empty()) prov.engineVersion = "unknown (no LAMMPS log found)";
-  summarize(result);
-  result.complete = true;
-  prov.endTime = isoNow();
-  prov.wallSeconds = seconds;
-  prov.particleSteps = particleSteps;
-  prov.particleStepsPerSecond = seconds > 0 ? particleSteps / seconds : 0.0;
   const nlohmann::json j = toJson(result);
-  writeFileAtomic(outDir + "/result.json", j.dump(1) + "\n");
+  try {
+    writeFileAtomic(work + "/result.json", j.dump(1) + "\n");
+    if (fs::exists(out, ec)) fs::remove(out);  // empty, checked above
+    fs::rename(work, out);
+  } catch (...) {
+    cleanUp();
+    throw;
+  }
   return j;
 }
 
