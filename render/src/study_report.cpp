@@ -120,7 +120,8 @@ void StudyFigures::writeTheReport() {
   Report& r = report_;
   const studies::ProvenanceResult& p = result_.provenance;
   r.title = "silodem " + (result_.study.empty() ? std::string("study") : result_.study) +
-            (result_.preset.empty() ? "" : " (" + result_.preset + ")");
+            (result_.preset.empty() ? "" : " (" + result_.preset + ")") +
+            (p.engine != "silodem" ? ", run by " + p.engine : "");
   if (!result_.paper.scale.empty()) r.subtitle = result_.paper.scale;
   if (!p.startTime.empty()) r.subtitle += (r.subtitle.empty() ? "" : "; ") + std::string("run ") + whenText(p.startTime);
   r.config = result_.config;
@@ -145,8 +146,16 @@ void StudyFigures::writeTheReport() {
   } else {
     r.facts.push_back({"finished", "not yet: the result is partial"});
   }
-  r.facts.push_back({"threads", std::to_string(p.threads)});
-  r.facts.push_back({"silodem", p.version + ", commit " + p.commit + ", " + p.buildType + " build"});
+  if (p.engine != "silodem") {
+    // An imported run: its steps are the other engine's, its measurements silodem's.
+    r.facts.push_back({"engine", p.engineVersion + " on " + std::to_string(p.ranks) + " MPI rank" +
+                                     (p.ranks == 1 ? "" : "s") + "; the wall time and speed are its own"});
+    r.facts.push_back({"imported from", folderName(p.source) + " (the export folder)"});
+    r.facts.push_back({"measured by", "silodem " + p.version + ", commit " + p.commit + ", " + p.buildType + " build"});
+  } else {
+    r.facts.push_back({"threads", std::to_string(p.threads)});
+    r.facts.push_back({"silodem", p.version + ", commit " + p.commit + ", " + p.buildType + " build"});
+  }
   r.facts.push_back({"result schema", "version " + std::to_string(result_.schemaVersion) + " (SCHEMA.md)"});
   r.summary = summarySentences();
 
