@@ -20,6 +20,9 @@ target_compile_definitions(test_config PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURC
 silodem_test(test_stability test_stability.cpp)
 silodem_test(test_study test_study.cpp)
 silodem_test(test_tradeoff test_tradeoff.cpp)
+# The tiny studies' headline numbers against tests/golden/tiny.json.
+silodem_test(test_golden test_golden.cpp)
+target_compile_definitions(test_golden PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The engine against LAMMPS (lmp) on the same scene and contact model.
 silodem_test(test_lammps test_lammps.cpp)
 target_compile_definitions(test_study PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
