@@ -8,32 +8,16 @@
 
 #include "bench_packing.h"
 #include "silodem/engine/simulation.h"
+#include "silodem/studies/atomic_file.h"
+#include "silodem/studies/lammps_deck.h"
 
 namespace silodem::app {
 
 namespace {
 
 void writeLammpsData(const Packing& pk, const std::string& path) {
-  const ParticleArrays& p = pk.state.particles;
-  double zmax = 0;
-  for (const Vec3& r : p.pos) zmax = std::max(zmax, r.z);
-  std::ofstream f(path);
-  f << "silodem bench packing: type 1 mobile, type 2 immobile base\n\n";
-  f << p.size() << " atoms\n2 atom types\n\n";
-  const double R = pk.radius + 1;
-  f << -R << " " << R << " xlo xhi\n" << -R << " " << R << " ylo yhi\n"
-    << -1.0 << " " << zmax + 20 << " zlo zhi\n\nAtoms # sphere\n\n";
-  f.precision(17);
-  for (size_t i = 0; i < p.size(); ++i) {
-    const double d = 2 * p.radius[i];
-    const double density = p.mass[i] / (M_PI / 6 * d * d * d);
-    f << i + 1 << " " << (p.immobile[i] ? 2 : 1) << " " << d << " " << density << " " << p.pos[i].x
-      << " " << p.pos[i].y << " " << p.pos[i].z << "\n";
-  }
-  f << "\nVelocities\n\n";
-  for (size_t i = 0; i < p.size(); ++i)
-    f << i + 1 << " " << p.vel[i].x << " " << p.vel[i].y << " " << p.vel[i].z << " " << p.omega[i].x
-      << " " << p.omega[i].y << " " << p.omega[i].z << "\n";
+  studies::writeFileAtomic(path, studies::lammpsDataText(pk.state.particles, pk.radius, 0.0,
+                                                         "silodem bench packing: type 1 mobile, type 2 immobile base"));
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ void StudyFigures::sweepFigures() {
 }
 
 void StudyFigures::bandFigures() {
-  struct Series {
+  struct BandFigure {
     const char* file;
     std::vector<double> studies::SeriesBand::*mean;
     std::vector<double> studies::SeriesBand::*sem;
@@ -113,12 +113,12 @@ void StudyFigures::bandFigures() {
                                    ? " Means over " + std::to_string(result_.replicas) +
                                          " replicas; bands: one standard error."
                                    : " One replica: no band is drawn.";
-  for (const Series& one :
-       {Series{"sweep-apparent-mass.png", &studies::SeriesBand::apparentMassMean, &studies::SeriesBand::apparentMassSem,
+  for (const BandFigure& one :
+       {BandFigure{"sweep-apparent-mass.png", &studies::SeriesBand::apparentMassMean, &studies::SeriesBand::apparentMassSem,
                "Apparent mass while the wall moves", "apparent mass (1)",
                "Apparent mass (load on the base over the weight of the mobile particles) against the wall "
                "displacement, one curve per wall speed."},
-        Series{"sweep-saturation-series.png", &studies::SeriesBand::saturationMean,
+        BandFigure{"sweep-saturation-series.png", &studies::SeriesBand::saturationMean,
                &studies::SeriesBand::saturationSem, "Saturation stress while the wall moves",
                kSigmaZZ + " saturation (" + kStressUnit + ")",
                "Saturation stress against the wall displacement, one curve per wall speed."}}) {
