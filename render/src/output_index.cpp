@@ -42,7 +42,8 @@ std::string thumbnail(const fs::path& dir, const std::vector<std::string>& names
 void fromStudy(IndexEntry& e, const fs::path& dir, const json& j) {
   const studies::StudyResult r = detail::studyResultFrom(j, dir / "result.json");
   e.kind = r.study;
-  e.preset = r.preset;
+  // A run imported from another engine says so where the preset is named.
+  e.preset = r.preset + (r.provenance.engine != "silodem" ? ", run by " + r.provenance.engine : "");
   e.date = detail::whenText(r.provenance.startTime);
   e.status = r.complete ? "complete" : "partial";
   const std::string k = r.replicas > 1 ? std::to_string(r.replicas) + " replicas" : "1 replica";
