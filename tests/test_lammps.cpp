@@ -297,7 +297,7 @@ TEST(LammpsDeck, AnExportedRunStepsAsSilodemStepsTheSameState) {
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
   int64_t done = 0, compared = 0, measured = 0;
-  double worst = 0, slowest = 1e9, rrWorst = 0;
+  double worst = 0, slowest = 1e9, rrWorst = 0, pairWorst = 0;
   for (int64_t step : steps) {
     ASSERT_TRUE(sim.step(step - done));
     done = step;
@@ -316,6 +316,29 @@ TEST(LammpsDeck, AnExportedRunStepsAsSilodemStepsTheSameState) {
       worst = std::max(worst, dx);
       slowest = std::min(slowest, vMax);
       EXPECT_LT(dx, 1e-11) << "step " << step;
+      // Contact by contact: every pair LAMMPS lists (pair/local) against silodem's record of it,
+      // the force on the grain of the smaller id, normal and tangential parts together.
+      const studies::LammpsPairs lp =
+          studies::readLammpsPairs((dir / run.dumpDir / ("pairs." + std::to_string(step) + ".dump")).string());
+      std::map<std::pair<int64_t, int64_t>, Vec3> ourPairs;
+      double fMax = 0;
+      for (const ContactRecord& c : sim.contacts()) {
+        if (c.j < 0) continue;
+        const int64_t a = p.id[c.i], b = p.id[c.j];
+        ourPairs[{std::min(a, b), std::max(a, b)}] = a < b ? c.force : -1.0 * c.force;
+        fMax = std::max(fMax, norm(c.force));
+      }
+      ASSERT_EQ(lp.idI.size(), ourPairs.size()) << "step " << step << ": pair contacts listed";
+      double dF = 0;
+      for (size_t e = 0; e < lp.idI.size(); ++e) {
+        const int64_t a = lp.idI[e], b = lp.idJ[e];
+        const Vec3 theirs = lp.normalForce[e] + lp.tangentialForce[e];
+        auto it = ourPairs.find({std::min(a, b), std::max(a, b)});
+        ASSERT_NE(it, ourPairs.end()) << "step " << step << ": LAMMPS's pair " << a << "-" << b << " is not silodem's";
+        dF = std::max(dF, norm(it->second - (a < b ? theirs : -1.0 * theirs)));
+      }
+      EXPECT_LT(dF, 1e-9 * fMax) << "step " << step << ": pair forces";
+      pairWorst = std::max(pairWorst, dF / fMax);
       ++compared;
     }
     if (!snapshotAt.count(step)) continue;
@@ -368,9 +391,9 @@ TEST(LammpsDeck, AnExportedRunStepsAsSilodemStepsTheSameState) {
     if (a.janssen.ok && b.janssen.ok) near(a.janssen.kappa, b.janssen.kappa, "Janssen kappa");
     ++measured;
   }
-  std::printf("%lld dumps of %lld steps compared: max |dx| = %.3g d; %lld snapshots measured alike (sigma_rr "
-              "within %.2g of itself)\n", static_cast<long long>(compared), static_cast<long long>(run.lastStep()),
-              worst, static_cast<long long>(measured), rrWorst);
+  std::printf("%lld dumps of %lld steps compared: max |dx| = %.3g d, pair forces within %.2g of the largest; %lld "
+              "snapshots measured alike (sigma_rr within %.2g of itself)\n", static_cast<long long>(compared),
+              static_cast<long long>(run.lastStep()), worst, pairWorst, static_cast<long long>(measured), rrWorst);
   EXPECT_EQ(compared, run.lastStep() / run.seriesSteps + 1);
   EXPECT_EQ(measured, static_cast<int64_t>(snapshotAt.size()));
   EXPECT_GT(slowest, 1e-4) << "the grains must move, or the comparison shows nothing";
