@@ -12,6 +12,7 @@
 #include "silodem/studies/lammps_deck.h"
 #include "silodem/studies/lammps_import.h"
 #include "silodem/studies/state_file.h"
+#include "silodem/studies/strict_json.h"
 #include "silodem/studies/study.h"
 
 namespace silodem::app {
@@ -24,6 +25,11 @@ int exportLammpsCommand(const ExportOptions& o) {
     rc = studies::resolveConfig(o.study, o.preset, o.configFile, o.sets);
     studies::checkLammpsExportable(rc.config);
     checkRunOutput(o.outDir);
+    std::error_code ec;
+    // Dumps of an earlier deck in the folder would be read as this one's.
+    if (fs::exists(o.outDir, ec) && !fs::is_empty(o.outDir, ec))
+      throw studies::ConfigError("--out", studies::jsonText(o.outDir), "a new or empty folder",
+                                 "it holds files (an earlier deck's dumps would be taken for this one's)");
   } catch (const studies::ConfigError& e) {
     std::fprintf(stderr, "silodem: export lammps: %s\n", e.what());
     return kExitBadInput;

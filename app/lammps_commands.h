@@ -20,8 +20,8 @@ struct ImportOptions {
   bool quiet = false;
 };
 
-// 0 written; 2 bad input (config, an --out that holds something, a deck the export cannot
-// write); 1 a pour that failed.
+// 0 written; 2 bad input (config, an --out that is not new or empty, a study the deck cannot
+// express); 1 a pour that failed.
 int exportLammpsCommand(const ExportOptions& options);
 // 0 imported (and rendered); 2 a missing or damaged manifest or dump, named; 1 render failed.
 int importLammpsCommand(const ImportOptions& options);

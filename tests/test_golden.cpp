@@ -7,8 +7,8 @@
 // and a tiny study is chaotic, so the stored numbers come with the ISA that made them. On that
 // ISA the run is the same bit for bit: relative 1e-9, absolute 1e-12 (room for a libm that
 // rounds differently). On another ISA the study is another realisation of the same chaotic
-// runs: the file's looser tolerance (relative 0.5, absolute 0.05) catches only gross
-// regressions (a factor of two), and the test says it compared loosely.
+// runs: there each number must be within a factor of 2 of the stored one (or within 0.05 of
+// it, for numbers near zero), which catches only gross regressions, and the test says so.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,7 +88,7 @@ TEST(Golden, TinyStudiesKeepTheirHeadlineNumbers) {
                   "tests/golden/regenerate.sh and say why in the commit"},
         {"isa", engineIsa()},
         {"same_isa", {{"relative", 1e-9}, {"absolute", 1e-12}}},
-        {"other_isa", {{"relative", 0.5}, {"absolute", 0.05}}},
+        {"other_isa", {{"factor", 2.0}, {"absolute", 0.05}}},
         {"numbers", numbers}};
     writeFileAtomic(path, golden.dump(1) + "\n");
     GTEST_SKIP() << "wrote " << path;
@@ -96,11 +96,17 @@ TEST(Golden, TinyStudiesKeepTheirHeadlineNumbers) {
   const json golden = json::parse(readFile(path));
   const bool sameIsa = golden.at("isa") == engineIsa();
   const json& tol = golden.at(sameIsa ? "same_isa" : "other_isa");
-  const double rel = tol.at("relative").get<double>(), abs = tol.at("absolute").get<double>();
+  const double abs = tol.at("absolute").get<double>();
+  const double rel = sameIsa ? tol.at("relative").get<double>() : 0.0;
+  const double factor = sameIsa ? 1.0 : tol.at("factor").get<double>();
   if (!sameIsa)
-    std::printf("golden numbers are of an engine built with '%s', this one is '%s': compared within %g relative, %g "
-                "absolute (another realisation of chaotic runs)\n",
-                golden.at("isa").get<std::string>().c_str(), engineIsa(), rel, abs);
+    std::printf("golden numbers are of an engine built with '%s', this one is '%s': compared within a factor of %g "
+                "(or %g absolute): another realisation of chaotic runs\n",
+                golden.at("isa").get<std::string>().c_str(), engineIsa(), factor, abs);
+  auto close = [&](double a, double b) {
+    if (std::fabs(a - b) <= abs + rel * std::fabs(a)) return true;
+    return !sameIsa && a * b > 0 && std::max(std::fabs(a), std::fabs(b)) <= factor * std::min(std::fabs(a), std::fabs(b));
+  };
   int compared = 0;
   for (const char* study : kStudies) {
     const json& want = golden.at("numbers").at(study);
@@ -112,7 +118,7 @@ TEST(Golden, TinyStudiesKeepTheirHeadlineNumbers) {
         continue;
       }
       const double a = v.get<double>(), b = got[key].get<double>();
-      EXPECT_LE(std::fabs(a - b), abs + rel * std::fabs(a)) << study << ": " << key << " stored " << a << ", now " << b;
+      EXPECT_TRUE(close(a, b)) << study << ": " << key << " stored " << a << ", now " << b;
       ++compared;
     }
     for (const auto& [key, v] : got.items())

@@ -515,3 +515,84 @@ TEST(LammpsDeck, TheTinyUpwardSweepRunByLammpsAgreesWithSilodemWithinTheNoise) {
   std::error_code ec;
   if (!HasFailure()) fs::remove_all(dir, ec);
 }
+
+TEST(LammpsDeck, ThePlanIsTheStepsSilodemRunsAndSamples) {
+  // The deck's steps (manifest) against a silodem run of the same config, with no LAMMPS: every
+  // series sample and snapshot at the steps the plan dumps, and a relaxation that never reaches
+  // its threshold ending after the plan's number of checks. The numbers are chosen so that the
+  // clock matters: 100 steps of movement, checks every 30, relax_max_time 0.009 tau. The exact
+  // product says 3 intervals; silodem's clock (t += dt) says 0.00899999... after 3, so 4.
+  const studies::StudyConfig cfg =
+      studies::resolveConfig("upward-sweep", "tiny", "",
+                             {"sweep.move_distance=0.001", "sweep.snapshot_distances=[0.0005]",
+                              "measure.series_interval=0.003", "sweep.relax_max_time=0.009",
+                              "sweep.relax_threshold=1e-300", "packing.replicas=1"})
+          .config;
+  const studies::LammpsRun plan = studies::lammpsRunPlan(cfg, cfg.sweep.speeds[0], "run0", 0);
+  ASSERT_EQ(plan.moveSteps, 100);
+  ASSERT_EQ(plan.seriesSteps, 30);
+  EXPECT_EQ(plan.relaxChecks, 4);
+  const fs::path dir = freshDir("plan");
+  fs::create_directories(dir / "snapshots");
+  Simulation column = studies::baseAndColumn(studies::sceneFor(cfg), 60, 3);
+  const studies::WallRunOutcome out =
+      studies::runWall(cfg, column.saveState(), cfg.sweep.speeds[0], dir.string(), "run0", {});
+  const double dt = cfg.model.dt;
+  EXPECT_FALSE(out.run.relaxedToThreshold);
+  EXPECT_EQ(std::llround(out.run.relaxTime / dt), plan.relaxChecks * plan.seriesSteps);
+  std::vector<int64_t> ours, planned;
+  for (double t : out.run.series.time) ours.push_back(std::llround(t / dt));
+  for (int64_t k = 0; k <= plan.moveSteps; k += plan.seriesSteps) planned.push_back(k);
+  for (int64_t m = 1; m <= plan.relaxChecks; ++m) planned.push_back(plan.moveSteps + m * plan.seriesSteps);
+  EXPECT_EQ(ours, planned) << "series steps";
+  std::vector<std::pair<std::string, int64_t>> snaps, plannedSnaps = {{"start", 0}};
+  for (const studies::SnapshotResult& s : out.run.snapshots) snaps.push_back({s.label, std::llround(s.time / dt)});
+  for (const auto& m : plan.moving) plannedSnaps.push_back(m);
+  plannedSnaps.push_back({"stop", plan.moveSteps});
+  plannedSnaps.push_back({"relaxed", plan.lastStep()});
+  EXPECT_EQ(snaps, plannedSnaps) << "snapshot steps";
+  std::error_code ec;
+  if (!HasFailure()) fs::remove_all(dir, ec);
+}
+
+TEST(LammpsDeck, TwoReplicasComeBackAsASilodemStudyOfTwoReplicas) {
+  // Tags, files and statistics of a two-replica import are those of a silodem run of two
+  // replicas: replica 1's run is "replica1-run0", its files "replica1-...", the summary's
+  // numbers have two values each.
+  if (!haveLmp()) GTEST_SKIP() << "lmp not found (Debian's lammps, installed by build.sh)";
+  const fs::path dir = freshDir("replicas");
+  studies::StudyConfig cfg = shortTinyRun();
+  cfg.packing.replicas = 2;
+  std::vector<EngineState> packings;
+  std::vector<std::optional<studies::PourInfo>> pours;
+  for (int k = 0; k < 2; ++k) {
+    std::optional<studies::PourInfo> pour;
+    packings.push_back(pouredPacking(studies::replicaConfig(cfg, k), dir / "cache", &pour));
+    pours.push_back(pour);
+  }
+  studies::LammpsExportOptions eo;
+  eo.preload = false;
+  studies::exportLammps(cfg, packings, pours, dir.string(), eo);
+  const studies::LammpsManifest m =
+      studies::lammpsManifestFromJson(nlohmann::json::parse(studies::readFile((dir / "manifest.json").string())));
+  ASSERT_EQ(m.runs.size(), 2u);
+  EXPECT_EQ(m.runs[1].tag, "replica1-run0");
+  EXPECT_EQ(m.runs[1].data, "packing1.data");
+  for (const studies::LammpsRun& r : m.runs) runLmp(dir, r.input, r.log);
+  const fs::path out = dir / "imported";
+  const studies::StudyResult r =
+      studies::studyResultFromJson(studies::importLammps(dir.string(), out.string(), {"t", "t", "t"}));
+  EXPECT_EQ(r.replicas, 2);
+  ASSERT_EQ(r.packings.size(), 2u);
+  EXPECT_EQ(r.packings[1].seed, cfg.packing.seed + 1);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[1].tag, "replica1-run0");
+  EXPECT_EQ(r.runReplica, (std::vector<int>{0, 1}));
+  EXPECT_EQ(r.initial.apparentMass.values.size(), 2u);
+  EXPECT_NE(r.initial.apparentMass.values[0], r.initial.apparentMass.values[1]) << "two packings, two values";
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "replica1-packing.csv"));
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "replica1-run0_relaxed.csv"));
+  EXPECT_EQ(r.packings[1].snapshot.particlesFile, "snapshots/replica1-packing.csv");
+  std::error_code ec;
+  if (!HasFailure()) fs::remove_all(dir, ec);
+}

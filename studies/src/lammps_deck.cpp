@@ -9,6 +9,7 @@
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/json_units.h"
+#include "silodem/studies/scene_setup.h"
 #include "silodem/studies/study.h"
 #include "silodem/studies/wall_run.h"
 
@@ -32,6 +33,8 @@ std::string lawArgs(const ContactParams& c, double mu) {
   return num(c.kn) + " " + num(c.kt) + " " + num(c.gamma_n) + " " + num(c.gamma_t) + " " + num(mu) + " " +
          (c.gamma_t > 0 ? "1" : "0");
 }
+
+std::string dataFileOf(int replica) { return "packing" + std::to_string(replica) + ".data"; }
 
 // min(a, b) of two equal-style variables, which LAMMPS's formulas do not have.
 std::string minOf(const std::string& a, const std::string& b) {
@@ -65,15 +68,14 @@ LammpsRun lammpsRunPlan(const StudyConfig& cfg, double speed, const std::string&
   r.replica = replica;
   r.speed = speed;
   r.input = "in." + tag;
-  r.data = "packing" + std::to_string(replica) + ".data";
+  r.data = dataFileOf(replica);
   r.dumpDir = "dumps/" + tag;
   r.log = "log." + tag + ".lammps";
   r.moveSteps = plan.moveSteps;
   r.seriesSteps = plan.seriesSteps;
   // silodem checks the kinetic energy every series interval from the stop and gives up once
-  // relax_max_time has passed: after this many intervals.
-  const double interval = static_cast<double>(plan.seriesSteps) * cfg.model.dt;
-  r.relaxChecks = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(cfg.sweep.relax_max_time / interval - 1e-9)));
+  // relax_max_time has passed on its clock: after this many intervals.
+  r.relaxChecks = relaxIntervalsAtMost(cfg, plan);
   for (size_t k = 0; k < plan.snapSteps.size(); ++k)
     r.moving.push_back({"moving-" + std::to_string(k + 1), plan.snapSteps[k]});
   r.beyondMove = plan.beyondMove;
@@ -119,7 +121,8 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool pr
   line("fix frz base freeze");
   line("fix integrate mobile nve/sphere");
   line("fix g mobile gravity 1.0 vector 0 0 -1");
-  line("fix floor mobile wall/gran hooke/history " + lawArgs(c, c.mu_wall) + " zplane 0.0 NULL contacts");
+  line("fix floor mobile wall/gran hooke/history " + lawArgs(c, c.mu_wall) + " zplane " + num(sceneFor(cfg).floorZ) +
+       " NULL contacts");
   // The side wall: a cylinder region displaced by v_s dt min(step, M - 1), so that its
   // velocity in the forces of step n is v_s for n = 1 .. M - 1 and zero after, as silodem's
   // wall program gives at t_n = n dt < M dt. It is at rest during the preload: the formula
@@ -313,16 +316,16 @@ void exportLammps(const StudyConfig& cfg, const std::vector<EngineState>& packin
     LammpsPacking pk;
     pk.replica = static_cast<int>(k);
     pk.seed = kCfg.packing.seed;
-    pk.data = "packing" + std::to_string(k) + ".data";
+    pk.data = dataFileOf(static_cast<int>(k));
     for (uint8_t im : p.immobile) (im ? pk.nBase : pk.nMobile) += 1;
     if (k < pours.size()) pk.pour = pours[k];
     writeFileAtomic(outDir + "/" + pk.data,
-                    lammpsDataText(p, cfg.packing.radius, 0.0,
+                    lammpsDataText(p, cfg.packing.radius, sceneFor(cfg).floorZ,
                                    "silodem packing, replica " + std::to_string(k) + ", seed " +
                                        std::to_string(pk.seed) + ": type 1 mobile, type 2 base"));
     m.packings.push_back(pk);
     for (size_t j = 0; j < speeds; ++j) {
-      const std::string tag = (k == 0 ? "" : "replica" + std::to_string(k) + "-") + "run" + std::to_string(j);
+      const std::string tag = replicaPrefix(static_cast<int>(k)) + "run" + std::to_string(j);
       const LammpsRun run = lammpsRunPlan(kCfg, cfg.sweep.speeds[j], tag, static_cast<int>(k));
       fs::create_directories(outDir + "/" + run.dumpDir);
       writeFileAtomic(outDir + "/" + run.input, lammpsRunInput(kCfg, run, options.preload));

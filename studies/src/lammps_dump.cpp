@@ -80,6 +80,12 @@ DumpTable readTable(const std::string& path, const std::string& body, const std:
   return t;
 }
 
+// An atom id as LAMMPS writes it: a positive integer (checked before any cast).
+int64_t atomId(double v, const std::string& path) {
+  if (!(v >= 1 && v <= 9e15) || v != std::floor(v)) fail(path, 0, "atom id " + std::to_string(v) + " is not a positive integer");
+  return static_cast<int64_t>(v);
+}
+
 size_t columnOf(const DumpTable& t, const std::string& name, const std::string& path) {
   auto it = t.column.find(name);
   if (it == t.column.end()) fail(path, 0, "has no column " + name + " (not written by silodem's export?)");
@@ -107,11 +113,11 @@ LammpsGrains readLammpsGrains(const std::string& path) {
   ParticleArrays& p = g.particles;
   for (size_t k = 0; k < order.size(); ++k) {
     const std::vector<double>& r = t.rows[order[k]];
-    const int64_t id = static_cast<int64_t>(r[c[0]]) - 1;
-    if (id < 0 || static_cast<double>(id + 1) != r[c[0]]) fail(path, 0, "atom id " + std::to_string(r[c[0]]) + " is not a positive integer");
+    const int64_t id = atomId(r[c[0]], path) - 1;
     if (!p.id.empty() && p.id.back() == id) fail(path, 0, "atom id " + std::to_string(id + 1) + " appears twice");
+    if (r[c[1]] != 1 && r[c[1]] != 2)
+      fail(path, 0, "atom " + std::to_string(id + 1) + " has type " + std::to_string(r[c[1]]) + " (1 mobile, 2 base)");
     const int type = static_cast<int>(r[c[1]]);
-    if (type != 1 && type != 2) fail(path, 0, "atom " + std::to_string(id + 1) + " has type " + std::to_string(type) + " (1 mobile, 2 base)");
     const double a = r[c[2]], m = r[c[3]];
     if (!(a > 0) || !(m > 0)) fail(path, 0, "atom " + std::to_string(id + 1) + " has a radius or mass that is not positive");
     const bool immobile = type == 2;
@@ -151,8 +157,8 @@ LammpsPairs readLammpsPairs(const std::string& path) {
   LammpsPairs p;
   p.step = t.step;
   for (const std::vector<double>& r : t.rows) {
-    p.idI.push_back(static_cast<int64_t>(r[c[0]]) - 1);
-    p.idJ.push_back(static_cast<int64_t>(r[c[1]]) - 1);
+    p.idI.push_back(atomId(r[c[0]], path) - 1);
+    p.idJ.push_back(atomId(r[c[1]], path) - 1);
     p.distance.push_back(r[c[2]]);
     p.normalForce.push_back({r[c[3]], r[c[4]], r[c[5]]});
     p.tangentialForce.push_back({r[c[6]], r[c[7]], r[c[8]]});

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 
 #include <unistd.h>
@@ -31,22 +32,30 @@ struct LogFacts {
   int ranks = 0;
   double loopSeconds = 0;
   int64_t particleSteps = 0;
+  bool found = false;           // the log exists
+  bool preloadSettled = false;  // the preload's fix halt fired
 };
 
 LogFacts readLog(const std::string& path) {
   LogFacts f;
   std::ifstream in(path);
   if (!in) return f;
+  f.found = true;
   std::string line;
   // "Loop time of 12.3 on 4 procs for 5000 steps with 3400 atoms"
   const std::regex loop(R"(^Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps with ([0-9]+) atoms)");
   std::smatch m;
   while (std::getline(in, line)) {
     if (f.version.empty() && line.rfind("LAMMPS (", 0) == 0) f.version = line;
+    if (line.find("Fix halt condition for fix-id preload met") != std::string::npos) f.preloadSettled = true;
     if (std::regex_search(line, m, loop)) {
-      f.loopSeconds += std::stod(m[1]);
-      f.ranks = std::stoi(m[2]);
-      f.particleSteps += std::stoll(m[3]) * std::stoll(m[4]);
+      try {
+        f.loopSeconds += std::stod(m[1]);
+        f.ranks = std::stoi(m[2]);
+        f.particleSteps += std::stoll(m[3]) * std::stoll(m[4]);
+      } catch (const std::exception&) {
+        // A damaged line: provenance only, so it is skipped rather than refused.
+      }
     }
   }
   return f;
@@ -59,10 +68,13 @@ std::map<int64_t, std::string> dumpSteps(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) return steps;
   const std::regex name(R"(^grains\.([0-9]+)\.dump$)");
   std::smatch m;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string file = e.path().filename().string();
-    if (std::regex_match(file, m, name)) steps.emplace(std::stoll(m[1]), e.path().string());
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string file = it->path().filename().string();
+    if (!std::regex_match(file, m, name)) continue;
+    if (m[1].length() > 15) throw LammpsImportError(it->path().string() + ": a step number out of range");
+    steps.emplace(std::stoll(m[1]), it->path().string());
   }
+  if (ec) throw LammpsImportError(dir + ": cannot be listed: " + ec.message());
   return steps;
 }
 
@@ -80,14 +92,16 @@ double kineticEnergyPerMobile(const ParticleArrays& p) {
 // One run's dumps, read step by step.
 class RunDumps {
  public:
-  RunDumps(const std::string& exportDir, const LammpsRun& run, int64_t grains)
-      : dir_(exportDir + "/" + run.dumpDir), run_(run), grains_(grains), steps_(dumpSteps(dir_)) {}
+  RunDumps(const std::string& exportDir, const LammpsRun& run, int64_t grains, int64_t baseGrains)
+      : dir_(exportDir + "/" + run.dumpDir), run_(run), grains_(grains), base_(baseGrains), steps_(dumpSteps(dir_)) {}
 
   const std::map<int64_t, std::string>& steps() const { return steps_; }
 
   std::string grainsPath(int64_t step) const { return dir_ + "/grains." + std::to_string(step) + ".dump"; }
 
-  SnapshotState state(int64_t step) const {
+  // Every dump must hold the packing's grains: the ids and kinds of the first one read (the
+  // start), whose base has the manifest's count.
+  SnapshotState state(int64_t step) {
     const std::string gp = grainsPath(step), pp = dir_ + "/pairs." + std::to_string(step) + ".dump";
     std::error_code ec;
     if (!fs::exists(gp, ec) || !fs::exists(pp, ec))
@@ -103,6 +117,17 @@ class RunDumps {
       if (static_cast<int64_t>(g.particles.size()) != grains_)
         throw LammpsImportError(gp + ": " + std::to_string(g.particles.size()) + " grains, the packing has " +
                                 std::to_string(grains_) + " (grains lost?)");
+      if (ids_.empty()) {
+        ids_ = g.particles.id;
+        kinds_ = g.particles.immobile;
+        int64_t base = 0;
+        for (uint8_t k : kinds_) base += k;
+        if (base != base_)
+          throw LammpsImportError(gp + ": " + std::to_string(base) + " base grains (type 2), the packing has " +
+                                  std::to_string(base_));
+      } else if (g.particles.id != ids_ || g.particles.immobile != kinds_) {
+        throw LammpsImportError(gp + ": its grains (ids or types) are not those of the run's first dump");
+      }
       SnapshotState s;
       s.contacts = lammpsContacts(g, pairs, pp);
       for (const ContactRecord& c : s.contacts) s.maxOverlap = std::max(s.maxOverlap, c.overlap);
@@ -117,19 +142,21 @@ class RunDumps {
  private:
   std::string dir_;
   const LammpsRun& run_;
-  int64_t grains_;
+  int64_t grains_, base_;
   std::map<int64_t, std::string> steps_;
+  std::vector<int64_t> ids_;
+  std::vector<uint8_t> kinds_;
 };
 
 struct ImportedRun {
   WallRunResult run;
   RunSummary summary;
-  Snapshot start;  // the replica's packing, as LAMMPS starts the wall program from it
+  std::optional<Snapshot> start;  // the replica's packing, as LAMMPS starts its first run from it
 };
 
 ImportedRun importRun(const StudyConfig& cfg, const LammpsRun& run, const std::string& exportDir,
-                      const std::string& outDir, int64_t grains) {
-  const RunDumps dumps(exportDir, run, grains);
+                      const std::string& outDir, int64_t grains, int64_t baseGrains, bool measurePacking) {
+  RunDumps dumps(exportDir, run, grains, baseGrains);
   const SceneConfig scene = sceneFor(cfg);
   const double dt = cfg.model.dt, v = run.speed;
   const int64_t M = run.moveSteps, S = run.seriesSteps;
@@ -137,11 +164,6 @@ ImportedRun importRun(const StudyConfig& cfg, const LammpsRun& run, const std::s
     throw LammpsImportError(dumps.grainsPath(M) + ": missing: run " + run.tag + " has no dump of its stop (step " +
                             std::to_string(M) + "); LAMMPS has not run " + run.input + ", or not to the end (see " +
                             run.log + ")");
-  const int64_t relaxedStep = dumps.steps().rbegin()->first;
-  if (relaxedStep > run.lastStep())
-    throw LammpsImportError(dumps.grainsPath(relaxedStep) + ": step " + std::to_string(relaxedStep) +
-                            " is beyond the run's last step " + std::to_string(run.lastStep()) +
-                            " (a dump of another export?)");
   auto wallDistance = [&](int64_t step) { return v * static_cast<double>(std::min(step, M)) * dt; };
 
   std::vector<Snapshot> snaps;
@@ -154,61 +176,74 @@ ImportedRun importRun(const StudyConfig& cfg, const LammpsRun& run, const std::s
   snapshot("start", 0);
   for (const Vec3& r : snaps[0].particles.pos) zInitial.push_back(r.z);
   ImportedRun out;
-  {
+  if (measurePacking) {
     // The start again, as the replica's packing, with the CSV where a silodem run keeps it.
-    const std::string prefix = run.replica == 0 ? "" : "replica" + std::to_string(run.replica) + "-";
-    const std::string rel = "snapshots/" + prefix + "packing.csv";
+    const std::string rel = "snapshots/" + replicaPrefix(run.replica) + "packing.csv";
     out.start = measureSnapshot(dumps.state(0), scene, "packing", 0, 0, cfg, {}, outDir + "/" + rel, rel);
   }
   for (const auto& [label, step] : run.moving) snapshot(label, step);
   snapshot("stop", M);
 
-  // The series on silodem's schedule: the start, every S steps while moving, every S from the
-  // stop while relaxing, to the last check.
+  // The series on silodem's schedule (WallRun): the start, every S steps while moving, then the
+  // relaxation's checks, at the stop and every S steps after it, ending at the first whose
+  // kinetic energy is at the threshold or below, or after relaxChecks intervals.
   SeriesResult series;
   auto sample = [&](int64_t step, const char* phase) {
     const SnapshotState s = dumps.state(step);
     const SnapshotView view = makeSnapshotView(s.particles, s.contacts, scene);
-    const SeriesPoint p = measureSeriesPoint(view, cfg, apparentMass(view).value);
-    series.time.push_back(step * dt);
-    series.wallDistance.push_back(wallDistance(step));
-    series.apparentMass.push_back(p.apparentMass);
-    series.saturationStress.push_back(p.saturation);
-    series.height.push_back(p.z0);
-    series.kineticEnergy.push_back(s.kineticEnergyPerParticle);
-    series.phase.push_back(phase);
+    appendSeriesSample(series, step * dt, wallDistance(step), measureSeriesPoint(view, cfg, apparentMass(view).value),
+                       s.kineticEnergyPerParticle, phase);
+    return s.kineticEnergyPerParticle;
   };
   sample(0, "move");
   for (int64_t k = S; k <= M; k += S) sample(k, "move");
-  for (int64_t k = M + S; k <= relaxedStep; k += S) sample(k, "relax");
-  if (relaxedStep > M && (relaxedStep - M) % S != 0)
-    throw LammpsImportError(dumps.grainsPath(relaxedStep) + ": the run ends at step " + std::to_string(relaxedStep) +
-                            ", which is none of the relaxation's checks (every " + std::to_string(S) +
-                            " steps from the stop at " + std::to_string(M) + ")");
+  int64_t relaxedStep = M;
+  bool settled = snaps.back().measured.kineticEnergyPerParticle <= cfg.sweep.relax_threshold;
+  for (int64_t m = 1; !settled && m <= run.relaxChecks; ++m) {
+    relaxedStep = M + m * S;
+    settled = sample(relaxedStep, "relax") <= cfg.sweep.relax_threshold;
+  }
+  // A dump past the end is of an earlier attempt of this job, not of this run.
+  if (dumps.steps().rbegin()->first > relaxedStep)
+    throw LammpsImportError(dumps.steps().rbegin()->second + ": after the run's end at step " +
+                            std::to_string(relaxedStep) + " (its relaxation " +
+                            (settled ? "reached the threshold there" : "ran out of time there") +
+                            "): a dump of an earlier attempt? Empty " + run.dumpDir + " and run " + run.input +
+                            " again");
   snapshot("relaxed", relaxedStep);
-  const bool settled = snaps.back().measured.kineticEnergyPerParticle <= cfg.sweep.relax_threshold;
-  if (!settled && relaxedStep < run.lastStep())
-    throw LammpsImportError(dumps.grainsPath(relaxedStep) + ": run " + run.tag + " ends at step " +
-                            std::to_string(relaxedStep) + ", above the kinetic-energy threshold and before the "
-                            "relaxation's end (step " + std::to_string(run.lastStep()) +
-                            "): LAMMPS stopped early (see " + run.log + ")");
-
-  WallRunResult& w = out.run;
-  w.label = speedLabel(v);
-  w.tag = run.tag;
-  w.wallVelocity = v;
-  w.moveTime = M * dt;
-  w.moveDistance = v * M * dt;
-  w.relaxTime = (relaxedStep - M) * dt;
-  w.relaxedToThreshold = settled;
-  for (const Snapshot& s : snaps) w.snapshots.push_back(s.measured);
-  w.snapshotDistancesBeyondMove = run.beyondMove;
-  const Snapshot& stop = snaps[snaps.size() - 2];
-  w.displacements = {measureDisplacement(snaps.front(), stop, "movement", cfg),
-                     measureDisplacement(stop, snaps.back(), "relaxation", cfg)};
-  w.series = std::move(series);
-  out.summary = runSummary(w);
+  out.run = assembleWallRun(cfg, v, run.tag, M, (relaxedStep - M) * dt, settled, snaps, run.beyondMove,
+                            std::move(series));
+  out.summary = runSummary(out.run);
   return out;
+}
+
+// The manifest must describe the study its config says: every replica's packing once, and for
+// every replica and wall speed the run silodem's own schedule gives.
+void checkManifest(const LammpsManifest& m, const StudyConfig& cfg, const std::string& path) {
+  const size_t speeds = cfg.sweep.speeds.size();
+  if (m.packings.size() != static_cast<size_t>(cfg.packing.replicas) ||
+      m.runs.size() != m.packings.size() * speeds)
+    throw LammpsImportError(path + ": lists " + std::to_string(m.packings.size()) + " packings and " +
+                            std::to_string(m.runs.size()) + " runs; its config has " +
+                            std::to_string(cfg.packing.replicas) + " replicas of " + std::to_string(speeds) +
+                            " wall speeds");
+  for (size_t k = 0; k < m.packings.size(); ++k) {
+    const LammpsPacking& pk = m.packings[k];
+    if (pk.replica != static_cast<int>(k) || pk.nMobile < 1 || pk.nBase < 0)
+      throw LammpsImportError(path + ": packing " + std::to_string(k) + " is not replica " + std::to_string(k) +
+                              " or has no grains");
+    for (size_t j = 0; j < speeds; ++j) {
+      const LammpsRun& r = m.runs[k * speeds + j];
+      const LammpsRun want = lammpsRunPlan(replicaConfig(cfg, static_cast<int>(k)), cfg.sweep.speeds[j],
+                                           replicaPrefix(static_cast<int>(k)) + "run" + std::to_string(j),
+                                           static_cast<int>(k));
+      if (r.tag != want.tag || r.replica != want.replica || r.speed != want.speed || r.moveSteps != want.moveSteps ||
+          r.seriesSteps != want.seriesSteps || r.relaxChecks != want.relaxChecks || r.moving != want.moving ||
+          r.dumpDir != want.dumpDir)
+        throw LammpsImportError(path + ": run " + r.tag + " is not the run " + want.tag +
+                                " that its config schedules (edited, or written by another version?)");
+    }
+  }
 }
 
 }  // namespace
@@ -227,6 +262,8 @@ nlohmann::json importLammps(const std::string& exportDir, const std::string& out
       throw LammpsImportError(manifestPath + ": " + e.what());
     } catch (const nlohmann::json::exception& e) {
       throw LammpsImportError(manifestPath + ": not valid JSON: " + e.what());
+    } catch (const std::runtime_error& e) {  // unreadable: a folder, no permission
+      throw LammpsImportError(manifestPath + ": " + e.what());
     }
   }
   const StudyConfig cfg = fromJson(m.config);
@@ -236,19 +273,24 @@ nlohmann::json importLammps(const std::string& exportDir, const std::string& out
                             m.silodemVersion + ", commit " + m.silodemCommit + ")");
   if (m.packings.empty() || m.runs.empty())
     throw LammpsImportError(manifestPath + ": lists no packing or no run");
+  checkManifest(m, cfg, manifestPath);
 
   // Nothing half-written: the import goes to a hidden folder beside outDir, renamed to it at
   // the end and removed if anything is refused on the way.
   std::error_code ec;
   if (fs::exists(outDir, ec) && !fs::is_empty(outDir, ec))
     throw LammpsImportError(outDir + ": exists and is not empty; import into a new folder");
-  const fs::path out = fs::absolute(outDir).lexically_normal();
+  fs::path out = fs::absolute(outDir).lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();  // "res/"
   const fs::path parent = out.parent_path();
-  const bool parentExisted = fs::exists(parent, ec);
+  // The folders the import creates above its own, removed again if it is refused.
+  fs::path topCreated;
+  for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) topCreated = p;
   const std::string work = (parent / ("." + out.filename().string() + ".importing-" + std::to_string(::getpid()))).string();
   auto cleanUp = [&] {
     fs::remove_all(work, ec);
-    if (!parentExisted) fs::remove(parent, ec);  // only if still empty
+    for (fs::path p = parent; !topCreated.empty() && p != topCreated.parent_path(); p = p.parent_path())
+      if (!fs::remove(p, ec)) break;  // only folders left empty
   };
   StudyResult result;
   try {
@@ -273,17 +315,21 @@ nlohmann::json importLammps(const std::string& exportDir, const std::string& out
       bool first = true;
       for (const LammpsRun& run : m.runs) {
         if (run.replica != pk.replica) continue;
-        ImportedRun r = importRun(kCfg, run, exportDir, work, pk.nMobile + pk.nBase);
+        ImportedRun r = importRun(kCfg, run, exportDir, work, pk.nMobile + pk.nBase, pk.nBase, first);
         if (first) {
           result.packings.push_back(PackingResult{pk.replica, pk.seed,
                                                   fs::absolute(exportDir + "/" + pk.data).lexically_normal().string(),
-                                                  pk.nMobile, pk.nBase, pk.pour, r.start.measured});
+                                                  pk.nMobile, pk.nBase, pk.pour, r.start->measured});
           first = false;
         }
         result.runs.push_back(std::move(r.run));
         result.runReplica.push_back(pk.replica);
         result.summaries.push_back(r.summary);
         const LogFacts log = readLog(exportDir + "/" + run.log);
+        if (m.preload && log.found && !log.preloadSettled)
+          throw LammpsImportError(exportDir + "/" + run.log + ": the preload did not reach the kinetic-energy "
+                                  "threshold within packing.settle_max_time, so run " + run.tag +
+                                  " did not start from a settled packing");
         if (prov.engineVersion.empty()) prov.engineVersion = log.version;
         prov.ranks = std::max(prov.ranks, log.ranks);
         seconds += log.loopSeconds;

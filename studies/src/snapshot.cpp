@@ -194,6 +194,17 @@ SeriesPoint measureSeriesPoint(const SnapshotView& v, const StudyConfig& cfg, do
   return {h.z0, apparentMassValue, sat.value};
 }
 
+void appendSeriesSample(SeriesResult& s, double time, double wallDistance, const SeriesPoint& p, double kineticEnergy,
+                        const char* phase) {
+  s.time.push_back(time);
+  s.wallDistance.push_back(wallDistance);
+  s.apparentMass.push_back(p.apparentMass);
+  s.saturationStress.push_back(p.saturation);
+  s.height.push_back(p.z0);
+  s.kineticEnergy.push_back(kineticEnergy);
+  s.phase.push_back(phase);
+}
+
 DisplacementResult measureDisplacement(const Snapshot& from, const Snapshot& to, const std::string& label,
                                        const StudyConfig& cfg) {
   const SceneConfig scene = sceneFor(cfg);

@@ -34,8 +34,6 @@ nlohmann::json packingKey(const nlohmann::json& cfgJson) {
   return {{"packing", packing}, {"model", cfgJson.at("model")}};
 }
 
-// File names keep the single-replica layout for replica 0.
-std::string replicaPrefix(int k) { return k == 0 ? "" : "replica" + std::to_string(k) + "-"; }
 
 std::string hashHex(const std::string& s) {
   const uint64_t h = stateChecksum(s.data(), s.size());

@@ -20,14 +20,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 void addSample(SeriesResult& s, const Simulation& sim, const StudyConfig& cfg, double wallDistance, const char* phase) {
-  const SeriesPoint p = measureSeriesPoint(sim, cfg);
-  s.time.push_back(sim.time());
-  s.wallDistance.push_back(wallDistance);
-  s.apparentMass.push_back(p.apparentMass);
-  s.saturationStress.push_back(p.saturation);
-  s.height.push_back(p.z0);
-  s.kineticEnergy.push_back(kineticEnergyPerParticle(sim));
-  s.phase.push_back(phase);
+  appendSeriesSample(s, sim.time(), wallDistance, measureSeriesPoint(sim, cfg), kineticEnergyPerParticle(sim), phase);
 }
 
 // Where a run stands: everything its checkpoint holds besides the simulation.
@@ -189,25 +182,11 @@ class WallRun {
   }
 
   WallRunOutcome outcome(bool settled) {
-    const Snapshot& start = snaps_.front();
-    const Snapshot& stop = snaps_[snaps_.size() - 2];
-    const Snapshot& relaxed = snaps_.back();
     WallRunOutcome out;
     out.particleSteps = at_.particleSteps;
-    WallRunResult& run = out.run;
-    run.label = name_;
-    run.tag = tag_;
-    run.wallVelocity = speed_;
-    run.moveTime = plan_.moveSteps * cfg_.model.dt;
-    run.moveDistance = speed_ * plan_.moveSteps * cfg_.model.dt;
-    run.relaxTime = sim_.time() - at_.relaxStart;
-    run.relaxedToThreshold = settled;
-    for (const Snapshot& s : snaps_) run.snapshots.push_back(s.measured);
-    run.snapshotDistancesBeyondMove = plan_.beyondMove;
-    run.displacements = {measureDisplacement(start, stop, "movement", cfg_),
-                         measureDisplacement(stop, relaxed, "relaxation", cfg_)};
-    run.series = std::move(at_.series);
-    out.summary = runSummary(run);
+    out.run = assembleWallRun(cfg_, speed_, tag_, plan_.moveSteps, sim_.time() - at_.relaxStart, settled, snaps_,
+                              plan_.beyondMove, std::move(at_.series));
+    out.summary = runSummary(out.run);
     return out;
   }
 
@@ -312,6 +291,43 @@ Schedule scheduleFor(const StudyConfig& cfg, double speed) {
   s.seriesSteps = std::max<int64_t>(1, std::llround(cfg.measure.series_interval / dt));
   return s;
 }
+
+WallRunResult assembleWallRun(const StudyConfig& cfg, double speed, const std::string& tag, int64_t moveSteps,
+                              double relaxTime, bool settled, const std::vector<Snapshot>& snaps,
+                              const std::vector<double>& beyondMove, SeriesResult series) {
+  const Snapshot& start = snaps.front();
+  const Snapshot& stop = snaps[snaps.size() - 2];
+  const Snapshot& relaxed = snaps.back();
+  WallRunResult run;
+  run.label = speedLabel(speed);
+  run.tag = tag;
+  run.wallVelocity = speed;
+  run.moveTime = moveSteps * cfg.model.dt;
+  run.moveDistance = speed * moveSteps * cfg.model.dt;
+  run.relaxTime = relaxTime;
+  run.relaxedToThreshold = settled;
+  for (const Snapshot& s : snaps) run.snapshots.push_back(s.measured);
+  run.snapshotDistancesBeyondMove = beyondMove;
+  run.displacements = {measureDisplacement(start, stop, "movement", cfg),
+                       measureDisplacement(stop, relaxed, "relaxation", cfg)};
+  run.series = std::move(series);
+  return run;
+}
+
+int64_t relaxIntervalsAtMost(const StudyConfig& cfg, const Schedule& plan, double startTime) {
+  const double dt = cfg.model.dt;
+  double t = startTime;
+  for (int64_t k = 0; k < plan.moveSteps; ++k) t += dt;
+  const double relaxStart = t;
+  int64_t intervals = 0;
+  while (!(t - relaxStart >= cfg.sweep.relax_max_time)) {
+    for (int64_t k = 0; k < plan.seriesSteps; ++k) t += dt;
+    ++intervals;
+  }
+  return intervals;
+}
+
+std::string replicaPrefix(int k) { return k == 0 ? "" : "replica" + std::to_string(k) + "-"; }
 
 std::string speedLabel(double speed) {
   char b[32];

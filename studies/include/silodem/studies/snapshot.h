@@ -46,6 +46,10 @@ SeriesPoint measureSeriesPoint(const Simulation& sim, const StudyConfig& cfg);
 // apparentMass() of the same view).
 SeriesPoint measureSeriesPoint(const SnapshotView& v, const StudyConfig& cfg, double apparentMassValue);
 
+// Appends one sample to a run's series.
+void appendSeriesSample(SeriesResult& s, double time, double wallDistance, const SeriesPoint& p, double kineticEnergy,
+                        const char* phase);
+
 // delta z between two snapshots: histogram and (r, z) map.
 DisplacementResult measureDisplacement(const Snapshot& from, const Snapshot& to, const std::string& label,
                                 const StudyConfig& cfg);

@@ -9,6 +9,7 @@
 #include "silodem/studies/checkpoint.h"
 #include "silodem/studies/results/wall_run_result.h"
 #include "silodem/studies/run_control.h"
+#include "silodem/studies/snapshot.h"
 #include "silodem/studies/study_config.h"
 
 namespace silodem::studies {
@@ -40,5 +41,19 @@ struct Schedule {
 };
 // Throws StudyError for a movement whose step count does not fit.
 Schedule scheduleFor(const StudyConfig& cfg, double speed);
+
+// How many series intervals a relaxation that never reaches its threshold runs before
+// relax_max_time has passed, as WallRun decides it: on the engine's clock, summed step by step
+// (t += dt) from `startTime` through the movement, not on the exact product of the counts.
+int64_t relaxIntervalsAtMost(const StudyConfig& cfg, const Schedule& plan, double startTime = 0);
+
+// The runs[] entry of a finished run from its snapshots (start, the moving ones, stop, relaxed,
+// in that order) and its series: runWall and the LAMMPS import (lammps_import.h) alike.
+WallRunResult assembleWallRun(const StudyConfig& cfg, double speed, const std::string& tag, int64_t moveSteps,
+                              double relaxTime, bool settled, const std::vector<Snapshot>& snaps,
+                              const std::vector<double>& beyondMove, SeriesResult series);
+
+// "" for replica 0 (its files keep the single-replica names), else "replica<k>-".
+std::string replicaPrefix(int k);
 
 }  // namespace silodem::studies
