@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <tuple>
 
 #include "number_text.h"
@@ -56,12 +57,23 @@ std::vector<std::string> StudyFigures::summarySentences() const {
                                                     : " (one packing)";
   if (!result_.packings.empty()) {
     const studies::InitialSummary& i = result_.initial;
-    int vc = 0;
-    for (const std::string& b : i.bestFit) vc += b == "vanel-clement";
+    // The law that describes most packings best, with its kappa where the summary has one.
+    std::map<std::string, int> votes;
+    for (const std::string& b : i.bestFit) ++votes[b];
+    std::string model;
+    int most = 0;
+    for (const auto& [m, n] : votes)
+      if (n > most) model = m, most = n;
+    std::string fit = "no stress law fits its profile";
+    if (!model.empty() && bestFitName(model) != "none") {
+      fit = "its profile is best described by " + bestFitName(model) + " in " + std::to_string(most) + " of " +
+            std::to_string(i.bestFit.size()) + (i.bestFit.size() == 1 ? " packing" : " packings");
+      if (model == "janssen") fit += " (kappa = " + meanText(i.janssenKappa) + ")";
+      if (model == "vanel-clement") fit += " (kappa = " + meanText(i.vanelClementKappa) + ")";
+    }
     out.push_back("The poured packing" + replicas + " is " + meanText(i.height) + " d high, with a saturation stress of " +
-                  meanText(i.saturationStress) + kUnitS + " and an apparent mass of " + meanText(i.apparentMass) +
-                  "; its profile is best described by Vanel-Clement in " + std::to_string(vc) + " of " +
-                  std::to_string(i.bestFit.size()) + " packings (kappa = " + meanText(i.vanelClementKappa) + ").");
+                  meanText(i.saturationStress) + kUnitS + " and an apparent mass of " + meanText(i.apparentMass) + "; " +
+                  fit + ".");
   }
   for (const studies::SpeedSummary& s : result_.speeds) {
     const bool up = s.wallVelocity > 0;
