@@ -239,6 +239,14 @@ EngineState pouredPacking(const studies::StudyConfig& cfg, const fs::path& cache
   return studies::loadStateFile(path, header);
 }
 
+// A state as a LAMMPS data file has it: no tangential springs.
+EngineState withoutSprings(EngineState st) {
+  st.pairSprings.clear();
+  for (Vec3& s : st.sideWallSprings) s = {};
+  for (Vec3& s : st.floorSprings) s = {};
+  return st;
+}
+
 void runLmp(const fs::path& dir, const std::string& input, const std::string& log) {
   const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 lmp -in " + input + " -log " + log +
                           " -screen none";
@@ -271,10 +279,7 @@ TEST(LammpsDeck, AnExportedRunStepsAsSilodemStepsTheSameState) {
   runLmp(dir, run.input, run.log);
 
   // silodem from the same state: springs cleared, forces of that state, the same program.
-  EngineState start = packing;
-  start.pairSprings.clear();
-  for (Vec3& s : start.sideWallSprings) s = {};
-  for (Vec3& s : start.floorSprings) s = {};
+  const EngineState start = withoutSprings(packing);
   Simulation sim(studies::sceneFor(cfg));
   sim.loadState(start);
   sim.setWallProgram(WallProgram({{run.moveSteps * cfg.model.dt, run.speed}}));
@@ -408,10 +413,7 @@ namespace {
 // fix halt does; the wall program then starts at time 0. `nudge` moves one grain (d) to give
 // another realisation of the same protocol.
 EngineState preloaded(const studies::StudyConfig& cfg, const EngineState& packing, int64_t every, double nudge) {
-  EngineState st = packing;
-  st.pairSprings.clear();
-  for (Vec3& s : st.sideWallSprings) s = {};
-  for (Vec3& s : st.floorSprings) s = {};
+  EngineState st = withoutSprings(packing);
   for (size_t i = 0; i < st.particles.size(); ++i)
     if (!st.particles.immobile[i]) {
       st.particles.pos[i].x += nudge;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <regex>
 
 #include <unistd.h>
@@ -99,9 +100,25 @@ class RunDumps {
 
   std::string grainsPath(int64_t step) const { return dir_ + "/grains." + std::to_string(step) + ".dump"; }
 
+  // The states of these steps are kept once read: the snapshots that are also series samples
+  // (start, stop, the relaxed end) and the start, measured again as the packing.
+  void keep(int64_t step) { keep_.insert(step); }
+  void forget(int64_t step) {
+    keep_.erase(step);
+    held_.erase(step);
+  }
+
+  SnapshotState state(int64_t step) {
+    if (auto it = held_.find(step); it != held_.end()) return it->second;
+    SnapshotState s = read(step);
+    if (keep_.count(step)) held_.emplace(step, s);
+    return s;
+  }
+
+ private:
   // Every dump must hold the packing's grains: the ids and kinds of the first one read (the
   // start), whose base has the manifest's count.
-  SnapshotState state(int64_t step) {
+  SnapshotState read(int64_t step) {
     const std::string gp = grainsPath(step), pp = dir_ + "/pairs." + std::to_string(step) + ".dump";
     std::error_code ec;
     if (!fs::exists(gp, ec) || !fs::exists(pp, ec))
@@ -139,11 +156,12 @@ class RunDumps {
     }
   }
 
- private:
   std::string dir_;
   const LammpsRun& run_;
   int64_t grains_, base_;
   std::map<int64_t, std::string> steps_;
+  std::set<int64_t> keep_;
+  std::map<int64_t, SnapshotState> held_;
   std::vector<int64_t> ids_;
   std::vector<uint8_t> kinds_;
 };
@@ -165,6 +183,8 @@ ImportedRun importRun(const StudyConfig& cfg, const LammpsRun& run, const std::s
                             std::to_string(M) + "); LAMMPS has not run " + run.input + ", or not to the end (see " +
                             run.log + ")");
   auto wallDistance = [&](int64_t step) { return v * static_cast<double>(std::min(step, M)) * dt; };
+  dumps.keep(0);
+  dumps.keep(M);
 
   std::vector<Snapshot> snaps;
   std::vector<double> zInitial;
@@ -200,7 +220,9 @@ ImportedRun importRun(const StudyConfig& cfg, const LammpsRun& run, const std::s
   int64_t relaxedStep = M;
   bool settled = snaps.back().measured.kineticEnergyPerParticle <= cfg.sweep.relax_threshold;
   for (int64_t m = 1; !settled && m <= run.relaxChecks; ++m) {
+    if (relaxedStep != M) dumps.forget(relaxedStep);  // not the end after all
     relaxedStep = M + m * S;
+    dumps.keep(relaxedStep);  // the relaxed snapshot, if this check ends the run
     settled = sample(relaxedStep, "relax") <= cfg.sweep.relax_threshold;
   }
   // A dump past the end is of an earlier attempt of this job, not of this run.
