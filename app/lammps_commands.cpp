@@ -11,6 +11,7 @@
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/lammps_deck.h"
 #include "silodem/studies/lammps_import.h"
+#include "silodem/studies/lammps_pour.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/strict_json.h"
 #include "silodem/studies/study.h"
@@ -24,6 +25,12 @@ int exportLammpsCommand(const ExportOptions& o) {
   try {
     rc = studies::resolveConfig(o.study, o.preset, o.configFile, o.sets);
     studies::checkLammpsExportable(rc.config);
+    if (o.lammpsPour) {
+      if (!o.preload)
+        throw studies::ConfigError("--no-preload", "given with --lammps-pour", "one of the two",
+                                   "a LAMMPS pour's restart keeps the packing's springs, so its runs have no preload");
+      studies::lammpsPourPlan(rc.config);  // a rate fix pour cannot insert is refused here
+    }
     checkRunOutput(o.outDir);
     std::error_code ec;
     // Dumps of an earlier deck in the folder would be read as this one's.
@@ -33,6 +40,21 @@ int exportLammpsCommand(const ExportOptions& o) {
   } catch (const studies::ConfigError& e) {
     std::fprintf(stderr, "silodem: export lammps: %s\n", e.what());
     return kExitBadInput;
+  }
+  studies::LammpsExportOptions eo;
+  eo.preload = o.preload;
+  eo.silodemVersion = SILODEM_VERSION;
+  eo.silodemCommit = SILODEM_GIT;
+  if (o.lammpsPour) {
+    try {
+      fs::create_directories(o.outDir);
+      studies::exportLammpsWithPour(rc.config, o.outDir, eo);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "silodem: export lammps: %s\n", e.what());
+      return kExitFailed;
+    }
+    std::printf("LAMMPS deck: %s, LAMMPS pours the packings (see %s/README)\n", o.outDir.c_str(), o.outDir.c_str());
+    return kExitOk;
   }
   // The packings are silodem's: poured here (or taken from the cache a run would use).
   const std::string cache = o.cacheDir.empty() ? (fs::path(kDefaultOutputFolder) / "packings").string() : o.cacheDir;
@@ -54,10 +76,6 @@ int exportLammpsCommand(const ExportOptions& o) {
     }
     printer.finishLine();
     fs::create_directories(o.outDir);
-    studies::LammpsExportOptions eo;
-    eo.preload = o.preload;
-    eo.silodemVersion = SILODEM_VERSION;
-    eo.silodemCommit = SILODEM_GIT;
     studies::exportLammps(rc.config, packings, pours, o.outDir, eo);
   } catch (const studies::StateFileError& e) {
     printer.finishLine();

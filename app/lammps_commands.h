@@ -10,6 +10,7 @@ struct ExportOptions {
   std::string study, preset = "quick", configFile, outDir, cacheDir;
   std::vector<std::string> sets;
   bool preload = true;
+  bool lammpsPour = false;  // LAMMPS pours the packings (lammps_pour.h); no preload then
   bool quiet = false;
 };
 

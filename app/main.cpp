@@ -100,6 +100,8 @@ int dispatch(int argc, char** argv) {
   exportLammps->add_option("--out,-o", exportOpt.outDir, "folder to write the deck into")->required();
   exportLammps->add_option("--cache", exportOpt.cacheDir, "packing cache (default ./silodem-out/packings)");
   exportLammps->add_flag("--no-preload", "start the wall program from the data file as it is, with no tangential springs");
+  exportLammps->add_flag("--lammps-pour",
+                         "LAMMPS pours the packings too (fix pour, onto silodem's base); the runs start from its restart");
 
   ImportOptions importOpt;
   CLI::App* importCmd = app.add_subcommand("import", "measure a study another engine ran");
@@ -160,6 +162,7 @@ int dispatch(int argc, char** argv) {
   }
   if (*exportLammps) {
     exportOpt.preload = exportLammps->count("--no-preload") == 0;
+    exportOpt.lammpsPour = exportLammps->count("--lammps-pour") > 0;
     exportOpt.quiet = quiet;
     return exportLammpsCommand(exportOpt);
   }

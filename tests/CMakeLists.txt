@@ -25,6 +25,7 @@ silodem_test(test_golden test_golden.cpp)
 target_compile_definitions(test_golden PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The engine against LAMMPS (lmp) on the same scene and contact model.
 silodem_test(test_lammps test_lammps.cpp)
+silodem_test(test_lammps_pour test_lammps_pour.cpp)
 target_compile_definitions(test_study PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Runs the silodem binary from outside (exit codes, checkpoints, resume).
 silodem_test(test_cli test_cli.cpp)

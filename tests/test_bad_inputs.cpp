@@ -152,6 +152,30 @@ std::function<void(const fs::path&)> exportFolder(const json& config, const std:
   };
 }
 
+// The same with its packing poured by LAMMPS, whose log (log.pour0.lammps) is `pourLog`.
+std::function<void(const fs::path&)> exportFolderPouredByLammps(const std::string& pourLog) {
+  return [=](const fs::path& d) {
+    const StudyConfig cfg = presetConfig("upward-sweep", "tiny");
+    LammpsManifest m;
+    m.study = "upward-sweep";
+    m.preset = "tiny";
+    m.config = configOf("upward-sweep");
+    m.preload = false;
+    m.pouredBy = "lammps";
+    LammpsPacking pk{0, 1, "pour0.restart", 2, 1, std::nullopt};
+    pk.baseData = "base0.data";
+    pk.pourInput = "in.pour0";
+    pk.pourLog = "log.pour0.lammps";
+    pk.pourDumpDir = "dumps/pour0";
+    pk.pourRate = 14.4;
+    m.packings.push_back(pk);
+    m.runs.push_back(lammpsRunPlan(cfg, 0.1, "run0", 0));
+    m.runs.back().data = pk.data;
+    put(d / "exp" / "manifest.json", toJson(m).dump(1));
+    put(d / "exp" / pk.pourLog, pourLog);
+  };
+}
+
 // A grain dump of three atoms at step `step`, in the export's columns; `rows` replaces the body.
 std::string grainDump(int step, const std::string& rows = "") {
   std::string s = "ITEM: TIMESTEP\n" + std::to_string(step) +
@@ -443,6 +467,31 @@ std::vector<Case> cases() {
       {"export_bad_set", {"export", "lammps", "upward-sweep", "--preset", "tiny", "--set", "model.kn=0", "--out", "deck"},
        2, "model.kn"},
       {"export_no_out", {"export", "lammps", "upward-sweep", "--preset", "tiny"}, 2, "--out"},
+      {"export_pour_no_preload",
+       {"export", "lammps", "upward-sweep", "--preset", "tiny", "--lammps-pour", "--no-preload", "--out", "deck"}, 2,
+       "--no-preload"},
+      // 100 grains a tau at R = 5 d is 36 at R = 3 d: bursts of 51 grains, 0.54 of the insertion region.
+      {"export_pour_rate_too_high",
+       {"export", "lammps", "upward-sweep", "--preset", "tiny", "--lammps-pour", "--set", "packing.pour_rate=100",
+        "--out", "deck"},
+       2, "packing.pour_rate"},
+      {"import_pour_unsettled", {"import", "lammps", "exp", "--out", "out"}, 2, "did not reach the kinetic-energy",
+       exportFolderPouredByLammps("silodem-pour: inserted 2 of 2 grains by step 100\n"
+                                  "silodem-pour: ended at step 200, kinetic energy per grain 0.5\n")},
+      {"import_pour_unfinished", {"import", "lammps", "exp", "--out", "out"}, 2, "the pour did not end",
+       exportFolderPouredByLammps("LAMMPS (29 Sep 2021 - Update 2)\n")},
+      {"import_pour_short", {"import", "lammps", "exp", "--out", "out"}, 2, "placed 1 of 2 grains",
+       exportFolderPouredByLammps("silodem-pour: inserted 1 of 2 grains by step 100\n"
+                                  "silodem-pour: ended at step 200, kinetic energy per grain 0.5\n")},
+      {"import_manifest_poured_by", {"import", "lammps", "exp", "--out", "out"}, 2, "poured_by",
+       [](const fs::path& d) {
+         exportFolderPouredByLammps("")(d);
+         std::ifstream in(d / "exp" / "manifest.json");
+         json m = json::parse(in);
+         in.close();
+         m["poured_by"] = "gromacs";
+         put(d / "exp" / "manifest.json", m.dump());
+       }},
       {"import_no_folder", {"import", "lammps", "{dir}/none", "--out", "out"}, 2, "manifest.json: missing"},
       {"import_manifest_garbage", {"import", "lammps", "exp", "--out", "out"}, 2, "manifest.json",
        [](const fs::path& d) { put(d / "exp" / "manifest.json", "{\"format\": "); }},

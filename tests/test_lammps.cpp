@@ -37,9 +37,15 @@
 #include "silodem/studies/snapshot.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/study.h"
+#include "lammps_support.h"
 
 namespace fs = std::filesystem;
 using namespace silodem;
+using silodem::testing::freshDir;
+using silodem::testing::haveLmp;
+using silodem::testing::pouredPacking;
+using silodem::testing::runLmp;
+using silodem::testing::shortTinyRun;
 
 namespace {
 
@@ -105,7 +111,7 @@ std::map<int, Dumped> readDump(const fs::path& file) {
 }  // namespace
 
 TEST(Lammps, ASheardSceneHasTheSameForcesAndTorquesAsInLammps) {
-  if (std::system("command -v lmp >/dev/null 2>&1") != 0)
+  if (!haveLmp())
     GTEST_SKIP() << "lmp not found (Debian's lammps, installed by build.sh): silodem was not checked against LAMMPS";
   std::random_device rd;
   const fs::path dir = fs::temp_directory_path() / ("silodem-lammps-" + std::to_string(rd()));
@@ -214,31 +220,6 @@ TEST(Lammps, ASheardSceneHasTheSameForcesAndTorquesAsInLammps) {
 
 namespace {
 
-bool haveLmp() { return std::system("command -v lmp >/dev/null 2>&1") == 0; }
-
-fs::path freshDir(const std::string& name) {
-  std::random_device rd;
-  const fs::path d = fs::temp_directory_path() / ("silodem-deck-" + name + "-" + std::to_string(rd()));
-  fs::create_directories(d);
-  return d;
-}
-
-// The tiny upward sweep's config with a short program, so that LAMMPS runs it in a second and
-// dumps every 100 steps: 500 steps of movement, a snapshot half-way, 300 of relaxation.
-studies::StudyConfig shortTinyRun() {
-  return studies::resolveConfig("upward-sweep", "tiny", "",
-                                {"measure.series_interval=0.01", "sweep.move_distance=0.005",
-                                 "sweep.snapshot_distances=[0.0025]", "sweep.relax_max_time=0.03",
-                                 "sweep.relax_threshold=1e-12", "packing.replicas=1"})
-      .config;
-}
-
-EngineState pouredPacking(const studies::StudyConfig& cfg, const fs::path& cache, std::optional<studies::PourInfo>* pour) {
-  nlohmann::json header;
-  const std::string path = studies::ensurePacking(cfg, studies::toJson(cfg), cache.string(), {}, pour);
-  return studies::loadStateFile(path, header);
-}
-
 // A state as a LAMMPS data file has it: no tangential springs.
 EngineState withoutSprings(EngineState st) {
   st.pairSprings.clear();
@@ -247,11 +228,6 @@ EngineState withoutSprings(EngineState st) {
   return st;
 }
 
-void runLmp(const fs::path& dir, const std::string& input, const std::string& log) {
-  const std::string cmd = "cd '" + dir.string() + "' && OMP_NUM_THREADS=1 lmp -in " + input + " -log " + log +
-                          " -screen none";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << "lmp failed; see " << (dir / log);
-}
 
 }  // namespace
 

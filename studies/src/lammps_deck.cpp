@@ -9,9 +9,12 @@
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/json_units.h"
+#include "silodem/studies/lammps_pour.h"
+#include "silodem/studies/pour.h"
 #include "silodem/studies/scene_setup.h"
 #include "silodem/studies/study.h"
 #include "silodem/studies/wall_run.h"
+#include "lammps_input_lines.h"
 
 namespace silodem::studies {
 
@@ -19,26 +22,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string num(double x) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", x);
-  return b;
-}
+using lammps_lines::number;
 
-std::string num(int64_t x) { return std::to_string(x); }
-
-// kn kt gamma_n gamma_t mu dampflag, as gran/hooke/history and wall/gran take them. LAMMPS
-// damps the tangential motion only with dampflag 1; silodem's gamma_t = 0 is dampflag 0.
-std::string lawArgs(const ContactParams& c, double mu) {
-  return num(c.kn) + " " + num(c.kt) + " " + num(c.gamma_n) + " " + num(c.gamma_t) + " " + num(mu) + " " +
-         (c.gamma_t > 0 ? "1" : "0");
-}
+std::string num(double x) { return number(x); }
+std::string num(int64_t x) { return number(x); }
 
 std::string dataFileOf(int replica) { return "packing" + std::to_string(replica) + ".data"; }
 
 // min(a, b) of two equal-style variables, which LAMMPS's formulas do not have.
 std::string minOf(const std::string& a, const std::string& b) {
   return "(" + a + "<" + b + ")*" + a + "+(" + a + ">=" + b + ")*" + b;
+}
+
+// kn kt gamma_n gamma_t mu dampflag, as gran/hooke/history and wall/gran take them. LAMMPS
+// damps the tangential motion only with dampflag 1; silodem's gamma_t = 0 is dampflag 0.
+std::string lawArgs(const ContactParams& c, double mu) {
+  return num(c.kn) + " " + num(c.kt) + " " + num(c.gamma_n) + " " + num(c.gamma_t) + " " + num(mu) + " " +
+         (c.gamma_t > 0 ? "1" : "0");
 }
 
 // The columns of the grain dumps: lammps_import.cpp reads them by these names.
@@ -48,6 +48,63 @@ const char* kGrainColumns =
     "f_floor[1] f_floor[2] f_floor[3] f_floor[4] f_floor[5] f_floor[6] f_floor[7]";
 
 }  // namespace
+
+namespace lammps_lines {
+
+std::string number(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+std::string number(int64_t x) { return std::to_string(x); }
+
+std::string scene(const StudyConfig& cfg, const std::string& file, bool restart, int64_t thermoEvery) {
+  const ContactParams& c = cfg.model.contact;
+  std::string s;
+  auto line = [&s](const std::string& l) { s += l + "\n"; };
+  if (restart) {
+    // The restart holds the units, atom style, box, groups, pair style and its springs;
+    // re-issuing the pair style would be harmless only while LAMMPS keeps a same-style pair.
+    line("read_restart " + file + "\nreset_timestep 0\ncomm_modify vel yes");
+  } else {
+    line("units lj\natom_style sphere\ndimension 3\nboundary f f m\nnewton off\ncomm_modify vel yes");
+    line("read_data " + file);
+    line("group base type 2\ngroup mobile subtract all base");
+    line("pair_style gran/hooke/history " + lawArgs(c, c.mu));
+    line("pair_coeff * *");
+  }
+  line("neighbor " + num(cfg.model.skin) + " bin");
+  line("neigh_modify delay 0 every 1 check yes exclude type 2 2");
+  line("timestep " + num(cfg.model.dt));
+  line("fix frz base freeze");
+  line("fix integrate mobile nve/sphere");
+  line("fix g mobile gravity 1.0 vector 0 0 -1");
+  line("fix floor mobile wall/gran hooke/history " + lawArgs(c, c.mu_wall) + " zplane " + num(sceneFor(cfg).floorZ) +
+       " NULL contacts");
+  line("variable zw equal 0");
+  line("region can cylinder z 0 0 " + num(cfg.packing.radius) + " INF INF side in move NULL NULL v_zw units box");
+  line("fix side mobile wall/gran/region hooke/history " + lawArgs(c, c.mu_wall) + " region can contacts");
+  line("compute kem mobile ke\ncompute rot mobile erotate/sphere");
+  // No mobile grain yet (a pour's start): 0, not a division by zero.
+  line("variable keg equal (c_kem+c_rot)/(count(mobile)+(count(mobile)==0))");
+  line("thermo_style custom step time v_keg\nthermo_modify norm no lost error\nthermo " + num(thermoEvery));
+  return s;
+}
+
+std::string pairComputes() {
+  return "compute pl all pair/local dist force fx fy fz p1 p2 p3 p4\ncompute pp all property/local patom1 patom2\n";
+}
+
+std::string dumps(const std::string& grainFiles, const std::string& pairFiles) {
+  return "dump grains all custom 1 " + grainFiles + " " + kGrainColumns +
+         "\ndump_modify grains format float %.17g\n"
+         "dump pairs all local 1 " + pairFiles +
+         " c_pp[1] c_pp[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] c_pl[7] c_pl[8] c_pl[9]"
+         "\ndump_modify pairs format float %.17g\n";
+}
+
+}  // namespace lammps_lines
 
 void checkLammpsExportable(const StudyConfig& cfg) {
   if (cfg.study == "tradeoff")
@@ -82,9 +139,11 @@ LammpsRun lammpsRunPlan(const StudyConfig& cfg, double speed, const std::string&
   return r;
 }
 
-std::string lammpsDataText(const ParticleArrays& p, double cylinderRadius, double floorZ, const std::string& title) {
+std::string lammpsDataText(const ParticleArrays& p, double cylinderRadius, double floorZ, const std::string& title,
+                           double boxTop) {
   double zTop = floorZ;
   for (size_t i = 0; i < p.size(); ++i) zTop = std::max(zTop, p.pos[i].z + p.radius[i]);
+  zTop = std::max(zTop, boxTop - 10);
   const double R = cylinderRadius + 1;
   std::string s = title + "\n\n" + std::to_string(p.size()) + " atoms\n2 atom types\n\n" + num(-R) + " " + num(R) +
                   " xlo xhi\n" + num(-R) + " " + num(R) + " ylo yhi\n" + num(floorZ - 1) + " " + num(zTop + 10) +
@@ -102,41 +161,23 @@ std::string lammpsDataText(const ParticleArrays& p, double cylinderRadius, doubl
   return s;
 }
 
-std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool preload) {
-  const ContactParams& c = cfg.model.contact;
+std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, LammpsRunStart start) {
   const double dt = cfg.model.dt;
   const int64_t M = run.moveSteps, S = run.seriesSteps, end = run.lastStep();
+  const bool preload = start == LammpsRunStart::DataPreloaded;
   std::string s;
   auto line = [&s](const std::string& l) { s += l + "\n"; };
   line("# silodem export: " + cfg.study + ", " + run.tag + " (replica " + std::to_string(run.replica) +
        "), v_s = " + num(run.speed) + " d/tau. Generated; see README and manifest.json.");
-  line("units lj\natom_style sphere\ndimension 3\nboundary f f m\nnewton off\ncomm_modify vel yes");
-  line("read_data " + run.data);
-  line("group base type 2\ngroup mobile subtract all base");
-  line("neighbor " + num(cfg.model.skin) + " bin");
-  line("neigh_modify delay 0 every 1 check yes exclude type 2 2");
-  line("pair_style gran/hooke/history " + lawArgs(c, c.mu));
-  line("pair_coeff * *");
-  line("timestep " + num(dt));
-  line("fix frz base freeze");
-  line("fix integrate mobile nve/sphere");
-  line("fix g mobile gravity 1.0 vector 0 0 -1");
-  line("fix floor mobile wall/gran hooke/history " + lawArgs(c, c.mu_wall) + " zplane " + num(sceneFor(cfg).floorZ) +
-       " NULL contacts");
+  s += lammps_lines::scene(cfg, run.data, start == LammpsRunStart::Restart, S);
   // The side wall: a cylinder region displaced by v_s dt min(step, M - 1), so that its
   // velocity in the forces of step n is v_s for n = 1 .. M - 1 and zero after, as silodem's
-  // wall program gives at t_n = n dt < M dt. It is at rest during the preload: the formula
-  // replaces the zero after it (an equal-style variable may be redefined; the region reads it
-  // each step).
+  // wall program gives at t_n = n dt < M dt. It is at rest (zw = 0) during the preload: the
+  // formula replaces the zero after it (an equal-style variable may be redefined; the region
+  // reads it each step).
   const int64_t C = std::max<int64_t>(0, M - 1);
   const std::string moving = "variable zw equal \"" + num(run.speed * dt) + "*(step>0)*((step<" + num(C) +
                              ")*step+(step>=" + num(C) + ")*" + num(C) + ")\"";
-  line(preload ? "variable zw equal 0" : moving);
-  line("region can cylinder z 0 0 " + num(cfg.packing.radius) + " INF INF side in move NULL NULL v_zw units box");
-  line("fix side mobile wall/gran/region hooke/history " + lawArgs(c, c.mu_wall) + " region can contacts");
-  line("compute kem mobile ke\ncompute rot mobile erotate/sphere");
-  line("variable keg equal (c_kem+c_rot)/count(mobile)");
-  line("thermo_style custom step time v_keg\nthermo_modify norm no lost error\nthermo " + num(S));
   if (preload) {
     const int64_t steps = std::max<int64_t>(1, std::llround(cfg.packing.settle_max_time / dt));
     line("# Preload: the springs of the packing's contacts are not in the data file; settle again, wall at rest.");
@@ -144,10 +185,9 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool pr
     line("run " + num(steps));
     line("unfix preload");
     line("reset_timestep 0");
-    line(moving);
   }
-  line("compute pl all pair/local dist force fx fy fz p1 p2 p3 p4");
-  line("compute pp all property/local patom1 patom2");
+  line(moving);
+  s += lammps_lines::pairComputes();
   // The next dump step after `step`: the next snapshot (moving ones, then the stop) or series
   // sample (every S steps while moving, then every S steps from the stop), whichever comes first.
   std::vector<int64_t> snaps;
@@ -167,11 +207,8 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool pr
        num(M + S) + ")+(step>=" + num(M) + ")*(" + num(M) + "+(floor((step-" + num(M) + ")/" + num(S) + ")+1)*" +
        num(S) + ")\"");
   line("variable nxt equal \"" + minOf("v_snapnext", "v_sernext") + "\"");
-  line("dump grains all custom 1 " + run.dumpDir + "/grains.*.dump " + kGrainColumns);
-  line("dump_modify grains every v_nxt first yes format float %.17g");
-  line("dump pairs all local 1 " + run.dumpDir + "/pairs.*.dump c_pp[1] c_pp[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4] "
-       "c_pl[5] c_pl[6] c_pl[7] c_pl[8] c_pl[9]");
-  line("dump_modify pairs every v_nxt first yes format float %.17g");
+  s += lammps_lines::dumps(run.dumpDir + "/grains.*.dump", run.dumpDir + "/pairs.*.dump");
+  line("dump_modify grains every v_nxt first yes\ndump_modify pairs every v_nxt first yes");
   // silodem's relaxation checks: at the stop and every S steps after it, ending when the
   // kinetic energy per grain is at the threshold or below.
   line("variable settled equal \"(step>=" + num(M) + ")*(((step-" + num(M) + ")%" + num(S) + ")==0)*(v_keg<=" +
@@ -188,6 +225,7 @@ nlohmann::json toJson(const LammpsManifest& m) {
                       {"preset", m.preset},
                       {"config", m.config},
                       {"preload", m.preload},
+                      {"poured_by", m.pouredBy},
                       {"silodem_version", m.silodemVersion},
                       {"silodem_commit", m.silodemCommit},
                       {"packings", nlohmann::json::array()},
@@ -196,6 +234,13 @@ nlohmann::json toJson(const LammpsManifest& m) {
     nlohmann::json e = {{"replica", p.replica}, {"seed", p.seed}, {"data", p.data}, {"n_mobile", p.nMobile},
                         {"n_base", p.nBase}};
     if (p.pour) e["pour"] = toJson(*p.pour);
+    if (p.pouredByLammps()) {
+      e["base_data"] = p.baseData;
+      e["pour_input"] = p.pourInput;
+      e["pour_log"] = p.pourLog;
+      e["pour_dump_dir"] = p.pourDumpDir;
+      e["pour_rate"] = p.pourRate;
+    }
     j["packings"].push_back(e);
   }
   for (const LammpsRun& r : m.runs) {
@@ -230,6 +275,10 @@ LammpsManifest lammpsManifestFromJson(const nlohmann::json& j) {
     m.preset = j.at("preset").get<std::string>();
     m.config = j.at("config");
     m.preload = j.at("preload").get<bool>();
+    // Absent in the manifests written before LAMMPS could pour: silodem poured those.
+    m.pouredBy = j.value("poured_by", std::string("silodem"));
+    if (m.pouredBy != "silodem" && m.pouredBy != "lammps")
+      throw ResultFormatError("\"poured_by\" is " + j.at("poured_by").dump() + ", not \"silodem\" or \"lammps\"");
     m.silodemVersion = j.at("silodem_version").get<std::string>();
     m.silodemCommit = j.at("silodem_commit").get<std::string>();
     for (const nlohmann::json& e : j.at("packings")) {
@@ -240,6 +289,15 @@ LammpsManifest lammpsManifestFromJson(const nlohmann::json& j) {
       p.nMobile = e.at("n_mobile").get<int64_t>();
       p.nBase = e.at("n_base").get<int64_t>();
       if (e.contains("pour")) p.pour = pourInfoFromJson(e.at("pour"));
+      if (m.pouredBy == "lammps") {
+        p.baseData = e.at("base_data").get<std::string>();
+        p.pourInput = e.at("pour_input").get<std::string>();
+        p.pourLog = e.at("pour_log").get<std::string>();
+        p.pourDumpDir = e.at("pour_dump_dir").get<std::string>();
+        p.pourRate = e.at("pour_rate").get<double>();
+        if (p.pourInput.empty())
+          throw ResultFormatError("packing " + std::to_string(p.replica) + " has an empty \"pour_input\"");
+      }
       m.packings.push_back(p);
     }
     for (const nlohmann::json& e : j.at("runs")) {
@@ -270,30 +328,70 @@ LammpsManifest lammpsManifestFromJson(const nlohmann::json& j) {
 namespace {
 
 std::string readmeText(const LammpsManifest& m) {
-  std::string runs;
+  std::string runs, pours;
   for (const LammpsRun& r : m.runs) runs += " " + r.tag;
-  std::string s =
-      "A silodem " + m.study + " study (preset " + m.preset + ") as LAMMPS input, written by `silodem export lammps`.\n\n"
-      "Run every wall run from this folder, e.g. on 64 ranks (each run is independent: one job each on a cluster):\n\n"
-      "    for r in" + runs + "; do mpirun -np 64 lmp -in in.$r -log log.$r.lammps; done\n\n"
-      "Then measure them with silodem (the same measurements, result.json, figures and report as a silodem run):\n\n"
-      "    silodem import lammps . --out RESULT_FOLDER\n\n"
-      "Files:\n"
-      "- packing<k>.data: replica k's packing poured by silodem (type 1 mobile, type 2 the fixed base;\n"
-      "  LAMMPS id = silodem id + 1).\n"
-      "- in.<tag>: one wall run: the model, the floor, the moving side wall, the relaxation, the dumps.\n"
-      "- dumps/<tag>/grains.<step>.dump and pairs.<step>.dump: written by LAMMPS at every snapshot and\n"
-      "  series step (step 0 is the start of the wall program).\n"
-      "- manifest.json: which step is which snapshot, and the config; import reads it.\n\n"
-      "The deck (see the comments in each in.<tag>):\n"
-      "- pair_style gran/hooke/history and wall/gran with the config's k_n, k_t, gamma_n, gamma_t, mu, mu_w.\n"
-      "- The side wall is one wall/gran/region fix for the whole run: re-issuing a wall fix resets its\n"
-      "  springs, which would release the stress the wall locks in when it stops.\n";
+  for (const LammpsPacking& p : m.packings) pours += " pour" + std::to_string(p.replica);
+  const bool lammpsPour = m.pouredBy == "lammps";
+  std::string s = "A silodem " + m.study + " study (preset " + m.preset +
+                  ") as LAMMPS input, written by `silodem export lammps`.\n\n";
+  if (lammpsPour)
+    s += "First pour every replica's packing (one job each; a run needs its replica's pour<k>.restart):\n\n"
+         "    for r in" + pours + "; do mpirun -np 64 lmp -in in.$r -log log.$r.lammps; done\n\n";
+  s += "Run every wall run from this folder, e.g. on 64 ranks (each run is independent: one job each on a cluster):\n\n"
+       "    for r in" + runs + "; do mpirun -np 64 lmp -in in.$r -log log.$r.lammps; done\n\n"
+       "Then measure them with silodem (the same measurements, result.json, figures and report as a silodem run):\n\n"
+       "    silodem import lammps . --out RESULT_FOLDER\n\n"
+       "Files:\n";
+  if (lammpsPour)
+    s += "- base<k>.data: replica k's rough base as silodem makes it (type 2, LAMMPS id = silodem id + 1).\n"
+         "- in.pour<k>: pours the packing onto it (fix pour), settles it, writes pour<k>.restart (which keeps\n"
+         "  the contacts' springs, unlike a data file) and dumps it into dumps/pour<k>/.\n";
+  else
+    s += "- packing<k>.data: replica k's packing poured by silodem (type 1 mobile, type 2 the fixed base;\n"
+         "  LAMMPS id = silodem id + 1).\n";
+  s += "- in.<tag>: one wall run: the model, the floor, the moving side wall, the relaxation, the dumps.\n"
+       "- dumps/<tag>/grains.<step>.dump and pairs.<step>.dump: written by LAMMPS at every snapshot and\n"
+       "  series step (step 0 is the start of the wall program).\n"
+       "- manifest.json: which step is which snapshot, and the config; import reads it.\n\n"
+       "The deck (see the comments in each input):\n"
+       "- pair_style gran/hooke/history and wall/gran with the config's k_n, k_t, gamma_n, gamma_t, mu, mu_w.\n"
+       "- The side wall is one wall/gran/region fix for the whole run: re-issuing a wall fix resets its\n"
+       "  springs, which would release the stress the wall locks in when it stops.\n";
   if (m.preload)
     s += "- The packing's tangential springs cannot go into a data file, so it first settles again in LAMMPS\n"
          "  (wall at rest) to the pour's kinetic-energy threshold; step 0 is after that.\n";
   s += "- One `run` for move and relaxation, ended by `fix halt` at silodem's relaxation checks.\n";
   return s;
+}
+
+// The runs of every replica (packings[k].data is what they read) and the manifest and README.
+void writeRunsAndManifest(const StudyConfig& cfg, LammpsManifest& m, const std::string& outDir,
+                          LammpsRunStart start) {
+  const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();
+  for (const LammpsPacking& pk : m.packings) {
+    const StudyConfig kCfg = replicaConfig(cfg, pk.replica);
+    for (size_t j = 0; j < speeds; ++j) {
+      const std::string tag = replicaPrefix(pk.replica) + "run" + std::to_string(j);
+      LammpsRun run = lammpsRunPlan(kCfg, cfg.sweep.speeds[j], tag, pk.replica);
+      run.data = pk.data;
+      fs::create_directories(outDir + "/" + run.dumpDir);
+      writeFileAtomic(outDir + "/" + run.input, lammpsRunInput(kCfg, run, start));
+      m.runs.push_back(run);
+    }
+  }
+  writeFileAtomic(outDir + "/" + kLammpsManifestName, toJson(m).dump(1) + "\n");
+  writeFileAtomic(outDir + "/README", readmeText(m));
+}
+
+LammpsManifest manifestHead(const StudyConfig& cfg, const LammpsExportOptions& options) {
+  LammpsManifest m;
+  m.study = cfg.study;
+  m.preset = cfg.preset;
+  m.config = toJson(cfg);
+  m.preload = options.preload;
+  m.silodemVersion = options.silodemVersion;
+  m.silodemCommit = options.silodemCommit;
+  return m;
 }
 
 }  // namespace
@@ -302,14 +400,7 @@ void exportLammps(const StudyConfig& cfg, const std::vector<EngineState>& packin
                   const std::vector<std::optional<PourInfo>>& pours, const std::string& outDir,
                   const LammpsExportOptions& options) {
   checkLammpsExportable(cfg);
-  LammpsManifest m;
-  m.study = cfg.study;
-  m.preset = cfg.preset;
-  m.config = toJson(cfg);
-  m.preload = options.preload;
-  m.silodemVersion = options.silodemVersion;
-  m.silodemCommit = options.silodemCommit;
-  const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();
+  LammpsManifest m = manifestHead(cfg, options);
   for (size_t k = 0; k < packings.size(); ++k) {
     const StudyConfig kCfg = replicaConfig(cfg, static_cast<int>(k));
     const ParticleArrays& p = packings[k].particles;
@@ -324,16 +415,44 @@ void exportLammps(const StudyConfig& cfg, const std::vector<EngineState>& packin
                                    "silodem packing, replica " + std::to_string(k) + ", seed " +
                                        std::to_string(pk.seed) + ": type 1 mobile, type 2 base"));
     m.packings.push_back(pk);
-    for (size_t j = 0; j < speeds; ++j) {
-      const std::string tag = replicaPrefix(static_cast<int>(k)) + "run" + std::to_string(j);
-      const LammpsRun run = lammpsRunPlan(kCfg, cfg.sweep.speeds[j], tag, static_cast<int>(k));
-      fs::create_directories(outDir + "/" + run.dumpDir);
-      writeFileAtomic(outDir + "/" + run.input, lammpsRunInput(kCfg, run, options.preload));
-      m.runs.push_back(run);
-    }
   }
-  writeFileAtomic(outDir + "/" + kLammpsManifestName, toJson(m).dump(1) + "\n");
-  writeFileAtomic(outDir + "/README", readmeText(m));
+  writeRunsAndManifest(cfg, m, outDir, options.preload ? LammpsRunStart::DataPreloaded : LammpsRunStart::Data);
+}
+
+void exportLammpsWithPour(const StudyConfig& cfg, const std::string& outDir, const LammpsExportOptions& options) {
+  checkLammpsExportable(cfg);
+  // Throws ConfigError before anything is written; the replicas differ only by their seeds.
+  const LammpsPourPlan plan = lammpsPourPlan(cfg);
+  LammpsManifest m = manifestHead(cfg, options);
+  m.preload = false;
+  m.pouredBy = "lammps";
+  for (int k = 0; k < cfg.packing.replicas; ++k) {
+    const StudyConfig kCfg = replicaConfig(cfg, k);
+    const EngineState base = pourBase(kCfg);
+    const std::string r = std::to_string(k);
+    LammpsPacking pk;
+    pk.replica = k;
+    pk.seed = kCfg.packing.seed;
+    pk.data = "pour" + r + ".restart";
+    pk.baseData = "base" + r + ".data";
+    pk.pourInput = "in.pour" + r;
+    pk.pourLog = "log.pour" + r + ".lammps";
+    pk.pourDumpDir = "dumps/pour" + r;
+    pk.pourRate = plan.insertedRate;
+    pk.nBase = static_cast<int64_t>(base.particles.size());
+    pk.nMobile = kCfg.packing.n;
+    // The box reaches the last allowed burst's region: fix pour places no grain outside it.
+    writeFileAtomic(outDir + "/" + pk.baseData,
+                    lammpsDataText(base.particles, cfg.packing.radius, sceneFor(cfg).floorZ,
+                                   "silodem rough base, replica " + r + ", seed " + std::to_string(pk.seed) +
+                                       ": type 2; LAMMPS pours the type 1 grains",
+                                   plan.boxTop));
+    fs::create_directories(outDir + "/" + pk.pourDumpDir);
+    writeFileAtomic(outDir + "/" + pk.pourInput,
+                    lammpsPourInput(kCfg, plan, k, pk.baseData, pk.data, pk.pourDumpDir));
+    m.packings.push_back(pk);
+  }
+  writeRunsAndManifest(cfg, m, outDir, LammpsRunStart::Restart);
 }
 
 }  // namespace silodem::studies

@@ -35,6 +35,10 @@ struct LogFacts {
   int64_t particleSteps = 0;
   bool found = false;           // the log exists
   bool preloadSettled = false;  // the preload's fix halt fired
+  // A pour's log (lammps_pour.h): its two marker lines and whether its settling's halt fired.
+  int64_t inserted = -1, pouredStep = -1, endStep = -1;
+  double endKineticEnergy = kNoValue;
+  bool pourSettled = false;
 };
 
 LogFacts readLog(const std::string& path) {
@@ -45,10 +49,24 @@ LogFacts readLog(const std::string& path) {
   std::string line;
   // "Loop time of 12.3 on 4 procs for 5000 steps with 3400 atoms"
   const std::regex loop(R"(^Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps with ([0-9]+) atoms)");
+  const std::regex poured(R"(^silodem-pour: inserted ([0-9]+) of [0-9]+ grains by step ([0-9]+))");
+  const std::regex ended(R"(^silodem-pour: ended at step ([0-9]+), kinetic energy per grain (\S+))");
   std::smatch m;
   while (std::getline(in, line)) {
     if (f.version.empty() && line.rfind("LAMMPS (", 0) == 0) f.version = line;
     if (line.find("Fix halt condition for fix-id preload met") != std::string::npos) f.preloadSettled = true;
+    if (line.find("Fix halt condition for fix-id settle met") != std::string::npos) f.pourSettled = true;
+    try {
+      if (std::regex_search(line, m, poured)) {
+        f.inserted = std::stoll(m[1]);
+        f.pouredStep = std::stoll(m[2]);
+      } else if (std::regex_search(line, m, ended)) {
+        f.endStep = std::stoll(m[1]);
+        f.endKineticEnergy = std::stod(m[2]);
+      }
+    } catch (const std::exception&) {
+      // Out of range: left unread, and refused below as a pour that did not end.
+    }
     if (std::regex_search(line, m, loop)) {
       try {
         f.loopSeconds += std::stod(m[1]);
@@ -239,6 +257,31 @@ ImportedRun importRun(const StudyConfig& cfg, const LammpsRun& run, const std::s
   return out;
 }
 
+// The pour record of a packing LAMMPS poured, from its log; absent without the log (as for a
+// packing file made without one). Refused: a pour that placed fewer grains or did not settle.
+std::optional<PourInfo> lammpsPourRecord(const LammpsPacking& pk, const StudyConfig& cfg, const std::string& exportDir) {
+  const std::string path = exportDir + "/" + pk.pourLog;
+  const LogFacts log = readLog(path);
+  if (!log.found) return std::nullopt;
+  if (log.inserted < 0 || log.endStep < 0)
+    throw LammpsImportError(path + ": the pour did not end (no \"silodem-pour:\" lines): run " + pk.pourInput +
+                            " to its end before the wall runs");
+  if (log.inserted != pk.nMobile)
+    throw LammpsImportError(path + ": the pour placed " + std::to_string(log.inserted) + " of " +
+                            std::to_string(pk.nMobile) + " grains (the insertion region full?)");
+  if (!log.pourSettled)
+    throw LammpsImportError(path + ": the pour did not reach the kinetic-energy threshold within "
+                            "packing.settle_max_time, so the runs did not start from a settled packing");
+  PourInfo info;
+  info.baseGrains = pk.nBase;
+  info.pourTime = static_cast<double>(log.pouredStep) * cfg.model.dt;
+  info.settleTime = static_cast<double>(log.endStep - log.pouredStep) * cfg.model.dt;
+  info.kineticEnergy = log.endKineticEnergy;
+  info.particleSteps = log.particleSteps;
+  info.wallSeconds = log.loopSeconds;
+  return info;
+}
+
 // The manifest must describe the study its config says: every replica's packing once, and for
 // every replica and wall speed the run silodem's own schedule gives.
 void checkManifest(const LammpsManifest& m, const StudyConfig& cfg, const std::string& path) {
@@ -334,6 +377,7 @@ nlohmann::json importLammps(const std::string& exportDir, const std::string& out
     int64_t particleSteps = 0;
     for (const LammpsPacking& pk : m.packings) {
       const StudyConfig kCfg = replicaConfig(cfg, pk.replica);
+      const std::optional<PourInfo> pour = pk.pouredByLammps() ? lammpsPourRecord(pk, kCfg, exportDir) : pk.pour;
       bool first = true;
       for (const LammpsRun& run : m.runs) {
         if (run.replica != pk.replica) continue;
@@ -341,7 +385,7 @@ nlohmann::json importLammps(const std::string& exportDir, const std::string& out
         if (first) {
           result.packings.push_back(PackingResult{pk.replica, pk.seed,
                                                   fs::absolute(exportDir + "/" + pk.data).lexically_normal().string(),
-                                                  pk.nMobile, pk.nBase, pk.pour, r.start->measured});
+                                                  pk.nMobile, pk.nBase, pour, r.start->measured});
           first = false;
         }
         result.runs.push_back(std::move(r.run));

@@ -43,11 +43,26 @@ int insertBatch(Simulation& sim, int count, double rMax, double zLo, double zHi,
   return placed;
 }
 
+// The base first, from the pour's own generator, so the insertions that follow draw after it.
+int addPourBase(Simulation& sim, const PackingConfig& pc, std::mt19937_64& rng) {
+  BaseSpec base;
+  base.radius = pc.radius;
+  base.height = pc.base_height;
+  return addRoughBase(sim, base, rng);
+}
+
 [[noreturn]] void numericalFailure(const NumericalError& e, const char* phase) {
   throw NumericalFailure(std::string(phase) + ": " + e.message());
 }
 
 }  // namespace
+
+EngineState pourBase(const StudyConfig& cfg) {
+  Simulation sim(sceneFor(cfg));
+  std::mt19937_64 rng(cfg.packing.seed);
+  addPourBase(sim, cfg.packing, rng);
+  return sim.saveState();
+}
 
 PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkpointer* cp,
                        const PhaseResume* resume) {
@@ -140,10 +155,7 @@ PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkp
       throw StateFileError(resume->source + ": checkpoint of the pour: " + e.what());
     }
   } else {
-    BaseSpec base;
-    base.radius = pc.radius;
-    base.height = pc.base_height;
-    res.baseGrains = addRoughBase(sim, base, rng);
+    res.baseGrains = addPourBase(sim, pc, rng);
   }
 
   auto checkpoint = [&] {

@@ -14,7 +14,8 @@
 //     fix for the whole program: it moves at v_s for the steps silodem's wall moves and stops;
 //   - preload (default on): a data file cannot carry the packing's tangential springs, so the
 //     packing first settles again in LAMMPS, wall at rest, to the pour's kinetic energy
-//     threshold; the wall program then starts at step 0 (reset_timestep);
+//     threshold; the wall program then starts at step 0 (reset_timestep). A packing poured by
+//     LAMMPS (lammps_pour.h) comes as a restart file, springs included, and needs none;
 //   - one `run` for the move and the relaxation (splitting a run changes the dashpot's
 //     velocities at the split), with `fix halt` at silodem's relaxation checks; grains and pair
 //     contacts dumped at every snapshot and series step of silodem's schedule.
@@ -55,9 +56,13 @@ struct LammpsRun {
 struct LammpsPacking {
   int replica = 0;
   uint64_t seed = 0;
-  std::string data;
+  std::string data;  // what the runs read: packing<k>.data, or pour<k>.restart (poured by LAMMPS)
   int64_t nMobile = 0, nBase = 0;
-  std::optional<PourInfo> pour;
+  std::optional<PourInfo> pour;  // silodem's pour record; a LAMMPS pour's comes from its log
+  // A LAMMPS pour (lammps_pour.h); empty when silodem poured the packing.
+  std::string baseData, pourInput, pourLog, pourDumpDir;
+  double pourRate = 0;  // grains per tau as fix pour inserts them
+  bool pouredByLammps() const { return !pourInput.empty(); }
 };
 
 struct LammpsManifest {
@@ -65,6 +70,7 @@ struct LammpsManifest {
   std::string study, preset;
   nlohmann::json config;  // the resolved config (toJson)
   bool preload = true;
+  std::string pouredBy = "silodem";  // or "lammps": every packing poured by the deck
   std::string silodemVersion, silodemCommit;
   std::vector<LammpsPacking> packings;
   std::vector<LammpsRun> runs;
@@ -75,11 +81,17 @@ nlohmann::json toJson(const LammpsManifest& m);
 LammpsManifest lammpsManifestFromJson(const nlohmann::json& j);
 
 // The LAMMPS data file of a state: atom_style sphere, type 1 mobile, type 2 base, LAMMPS ids
-// = silodem ids + 1 (LAMMPS refuses id 0), velocities and spins; x and y boxed to R + 1 d.
-std::string lammpsDataText(const ParticleArrays& p, double cylinderRadius, double floorZ, const std::string& title);
+// = silodem ids + 1 (LAMMPS refuses id 0), velocities and spins; x and y boxed to R + 1 d, z
+// from 1 d below the floor to 10 d above the highest grain, or to boxTop if that is higher.
+std::string lammpsDataText(const ParticleArrays& p, double cylinderRadius, double floorZ, const std::string& title,
+                           double boxTop = 0);
+
+// How a run's input starts: from the data file as it is (no springs), from the data file
+// settled again in LAMMPS first (the preload), or from the restart of a LAMMPS pour.
+enum class LammpsRunStart { Data, DataPreloaded, Restart };
 
 // The input file of one run, for the config `cfg` (of the run's replica).
-std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, bool preload);
+std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, LammpsRunStart start);
 
 // The plan of run `tag` at `speed`, from silodem's own schedule (wall_run.h).
 LammpsRun lammpsRunPlan(const StudyConfig& cfg, double speed, const std::string& tag, int replica);
@@ -98,5 +110,10 @@ struct LammpsExportOptions {
 void exportLammps(const StudyConfig& cfg, const std::vector<EngineState>& packings,
                   const std::vector<std::optional<PourInfo>>& pours, const std::string& outDir,
                   const LammpsExportOptions& options);
+
+// The same deck with the packings poured by LAMMPS (lammps_pour.h): base<k>.data (silodem's
+// rough base of replica k), in.pour<k>, which writes pour<k>.restart, and the runs reading it
+// (no preload: the restart keeps the springs). options.preload is ignored.
+void exportLammpsWithPour(const StudyConfig& cfg, const std::string& outDir, const LammpsExportOptions& options);
 
 }  // namespace silodem::studies

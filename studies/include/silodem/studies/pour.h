@@ -21,6 +21,10 @@ struct PourResult {
   double wallSeconds = 0;    // over all sessions, when resumed
 };
 
+// The rough base a pour of `cfg` starts from (its seed, radius and base height), alone: the
+// first grains of pourPacking's state, and what a LAMMPS pour (lammps_pour.h) pours onto.
+EngineState pourBase(const StudyConfig& cfg);
+
 // Throws StudyError if the packing does not settle within packing.settle_max_time and
 // NumericalFailure if the run goes numerically wrong. With `checkpoints`, writes checkpoints
 // of phase "pour" and "settle" as they fall due (and throws StopRequested after one when a stop
