@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -46,6 +48,49 @@ std::vector<std::string> dataLines(const fs::path& file) {
   }
   std::sort(lines.begin(), lines.end());
   return lines;
+}
+
+// A table of named columns (a dump's atoms, a snapshot CSV's grains), by the id column.
+using Table = std::map<int64_t, std::map<std::string, double>>;
+
+Table dumpAtoms(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::vector<std::string> names;
+  Table t;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM: ATOMS ", 0) == 0) {
+      std::istringstream h(line.substr(12));
+      for (std::string n; h >> n;) names.push_back(n);
+    } else if (!names.empty()) {
+      std::istringstream r(line);
+      std::map<std::string, double> row;
+      for (const std::string& n : names) r >> row[n];
+      t[static_cast<int64_t>(row.at("id"))] = row;
+    }
+  }
+  return t;
+}
+
+Table csvGrains(const fs::path& file, int64_t idOffset) {
+  std::ifstream in(file);
+  std::string line;
+  std::vector<std::string> names;
+  std::getline(in, line);
+  std::istringstream h(line);
+  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  Table t;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::map<std::string, double> row;
+    std::string v;
+    for (const std::string& n : names) {
+      std::getline(r, v, ',');
+      row[n] = v == "true" ? 1.0 : v == "false" ? 0.0 : std::stod(v);
+    }
+    t[static_cast<int64_t>(row.at("id")) + idOffset] = row;
+  }
+  return t;
 }
 
 }  // namespace
@@ -122,6 +167,36 @@ TEST(LammpsPour, ThePouredPackingIsSilodemsWithinTheNoiseAndItsRestartKeepsEvery
   EXPECT_GE(rec.settleTime, 0);
   EXPECT_LE(rec.kineticEnergy, cfg.packing.settle_threshold);
   EXPECT_EQ(rec.baseGrains, m.packings[0].nBase);
+
+  // LAMMPS's own per-grain stress (stress/atom, kinetic and pair parts: stress x volume,
+  // tension positive) against silodem's of the same state (the packing's CSV, 6 digits) for
+  // the grains that touch no wall: the walls' forces are not in LAMMPS's. The normal components
+  // only: LAMMPS's xy is sum (x_i - x_j) F_y / 2, not symmetrised, so it differs from silodem's
+  // symmetric tensor by the grain's torque (measured: up to 0.37 mg/d^2 on a mobile grain of
+  // this loosely settled pile, 4.7 on a fixed base grain, whose torques nothing balances).
+  {
+    const Table lammps = dumpAtoms(poured / "grains.dump");
+    const Table ours = csvGrains(dir / "imported" / "snapshots" / "packing.csv", 1);
+    ASSERT_EQ(lammps.size(), ours.size());
+    const char* components[][2] = {{"c_st[1]", "s_xx"}, {"c_st[2]", "s_yy"}, {"c_st[3]", "s_zz"}};
+    double largest = 0, worst = 0;
+    int compared = 0;
+    for (const auto& [id, row] : lammps) {
+      if (row.at("f_side[1]") != 0 || row.at("f_floor[1]") != 0) continue;
+      const double d = 2 * row.at("radius"), volume = M_PI / 6 * d * d * d;
+      ++compared;
+      for (const auto& c : components) {
+        const double theirs = -row.at(c[0]) / volume, mine = ours.at(id).at(c[1]);
+        largest = std::max(largest, std::fabs(mine));
+        worst = std::max(worst, std::fabs(theirs - mine));
+      }
+    }
+    std::printf("stress/atom (xx, yy, zz) of %d grains away from the walls: largest difference %.3g of the largest "
+                "%.3g mg/d^2\n",
+                compared, worst / largest, largest);
+    EXPECT_GT(compared, 200);
+    EXPECT_LE(worst, 2e-5 * largest) << "the CSV keeps 6 digits";
+  }
 
   // Statistically: the LAMMPS packing against four silodem pours of the same config (seeds 1 to
   // 4; the LAMMPS pour has seed 1's base). Two pours differ by their insertions: the bound is

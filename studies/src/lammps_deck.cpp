@@ -45,7 +45,8 @@ std::string lawArgs(const ContactParams& c, double mu) {
 const char* kGrainColumns =
     "id type radius mass x y z vx vy vz omegax omegay omegaz "
     "f_side[1] f_side[2] f_side[3] f_side[4] f_side[5] f_side[6] f_side[7] "
-    "f_floor[1] f_floor[2] f_floor[3] f_floor[4] f_floor[5] f_floor[6] f_floor[7]";
+    "f_floor[1] f_floor[2] f_floor[3] f_floor[4] f_floor[5] f_floor[6] f_floor[7] "
+    "c_st[1] c_st[2] c_st[3] c_st[4] c_st[5] c_st[6]";
 
 }  // namespace
 
@@ -86,6 +87,10 @@ std::string scene(const StudyConfig& cfg, const std::string& file, bool restart,
   line("region can cylinder z 0 0 " + num(cfg.packing.radius) + " INF INF side in move NULL NULL v_zw units box");
   line("fix side mobile wall/gran/region hooke/history " + lawArgs(c, c.mu_wall) + " region can contacts");
   line("compute kem mobile ke\ncompute rot mobile erotate/sphere");
+  // LAMMPS's own per-atom stress (stress x volume, tension positive), kinetic and pair parts:
+  // for the dumps' users. The walls' forces are not in it, so the import computes each grain's
+  // stress from the contacts instead (grain_stress.h); the two agree away from the walls.
+  line("compute st all stress/atom NULL ke pair");
   // No mobile grain yet (a pour's start): 0, not a division by zero.
   line("variable keg equal (c_kem+c_rot)/(count(mobile)+(count(mobile)==0))");
   line("thermo_style custom step time v_keg\nthermo_modify norm no lost error\nthermo " + num(thermoEvery));
