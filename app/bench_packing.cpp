@@ -48,11 +48,12 @@ Packing buildPacking(int n, double radius, const std::string& variant, const std
 }
 
 
-Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::ExtraWork& extra, bool fixedTeam) {
+Timing timeSteps(const Packing& pk, int threads, int steps, const EngineAids::ExtraWork& extra, bool fixedTeam) {
   SceneConfig c = pk.config;
   c.threads = threads;
-  c.extraWork = extra;
-  Simulation sim(c);
+  EngineAids aids;
+  aids.extraWork = extra;
+  Simulation sim(c, aids);
   sim.loadState(pk.state);
   sim.setAdaptiveThreads(!fixedTeam);
   sim.step(200);  // warm caches and the thread pool

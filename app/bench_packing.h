@@ -34,7 +34,7 @@ Packing buildPacking(int n, double radius, const std::string& variant, const std
 
 // `steps` steps from the packing on `threads` threads, after 200 warm-up steps, doing `extra`
 // work besides what the scene needs.
-Timing timeSteps(const Packing& pk, int threads, int steps, const SceneConfig::ExtraWork& extra = {},
+Timing timeSteps(const Packing& pk, int threads, int steps, const EngineAids::ExtraWork& extra = {},
                  bool fixedTeam = false);
 
 }  // namespace silodem::app

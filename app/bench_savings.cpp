@@ -31,7 +31,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 struct Variant {
   const char* name;
   const Packing* packing;
-  SceneConfig::ExtraWork extra;
+  EngineAids::ExtraWork extra;
 };
 
 // Particle-steps per second of each variant, best of `reps` rounds that each time every variant.
@@ -69,7 +69,7 @@ int runSavings(const BenchOptions& o) {
   std::fprintf(stderr, "bench: settling the packings (%d grains, R = %g d, with and without friction)...\n", n, radius);
   const Packing frictional = buildPacking(n, radius, "paper", o.cacheDir);
   const Packing frictionless = buildPacking(n, radius, "frictionless", o.cacheDir);
-  SceneConfig::ExtraWork none, rotation, tangential, immobilePairs, perGrain;
+  EngineAids::ExtraWork none, rotation, tangential, immobilePairs, perGrain;
   rotation.rotation = true;
   perGrain.perGrainProperties = true;
   tangential.tangential = true;

@@ -1,6 +1,6 @@
 // Modelling only what a scene requires must be a pure saving: the work the engine skips
 // (tangential springs and rotation without friction, pairs of two immobile base grains), done
-// anyway through SceneConfig::extraWork, leaves the trajectory bit-identical. The benchmark
+// anyway through EngineAids::extraWork, leaves the trajectory bit-identical. The benchmark
 // (`silodem bench --savings`) times the same switches.
 #include <gtest/gtest.h>
 
@@ -13,13 +13,14 @@ using namespace silodem;
 
 namespace {
 
-Simulation frictionlessPour(const SceneConfig::ExtraWork& extra) {
+Simulation frictionlessPour(const EngineAids::ExtraWork& extra) {
   SceneConfig c;
   c.cylinderRadius = 4;
   c.contact.mu = 0;
   c.contact.mu_wall = 0;
-  c.extraWork = extra;
-  Simulation sim = studies::baseAndColumn(c, 300, 11);
+  EngineAids aids;
+  aids.extraWork = extra;
+  Simulation sim = studies::baseAndColumn(c, 300, 11, 3.0, 1.1, aids);
   sim.setWallProgram(WallProgram({{0.5, 0.0}, {1.0, 0.05}}));
   return sim;
 }
@@ -33,7 +34,7 @@ bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 TEST(ExtraWork, SkippedWorkDoneAnywayChangesNothing) {
   Simulation lean = frictionlessPour({});
   ASSERT_TRUE(lean.step(12000));
-  SceneConfig::ExtraWork rotation, tangential, pairs;
+  EngineAids::ExtraWork rotation, tangential, pairs;
   rotation.rotation = true;
   tangential.tangential = true;
   pairs.immobilePairs = true;
@@ -49,7 +50,7 @@ TEST(ExtraWork, SkippedWorkDoneAnywayChangesNothing) {
 }
 
 TEST(ExtraWork, ImmobilePairsAreOnlyListedWhenAskedFor) {
-  SceneConfig::ExtraWork pairs;
+  EngineAids::ExtraWork pairs;
   pairs.immobilePairs = true;
   Simulation lean = frictionlessPour({}), full = frictionlessPour(pairs);
   ASSERT_TRUE(lean.step(1));
@@ -63,8 +64,9 @@ TEST(ExtraWork, ConstantsForAlikeGrainsChangeNothing) {
   auto pour = [](bool perGrain) {
     SceneConfig c;
     c.cylinderRadius = 4;
-    c.extraWork.perGrainProperties = perGrain;
-    Simulation sim = studies::baseAndColumn(c, 300, 7);
+    EngineAids aids;
+    aids.extraWork.perGrainProperties = perGrain;
+    Simulation sim = studies::baseAndColumn(c, 300, 7, 3.0, 1.1, aids);
     EXPECT_TRUE(sim.step(12000));
     return sim;
   };

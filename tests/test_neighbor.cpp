@@ -88,9 +88,10 @@ namespace {
 Simulation frictionalColumn(bool rebuildEveryStep, int threads) {
   SceneConfig c;
   c.cylinderRadius = 3;
-  c.forceRebuildEveryStep = rebuildEveryStep;
   c.threads = threads;
-  return studies::baseAndColumn(c, 150, 11);
+  EngineAids aids;
+  aids.rebuildEveryStep = rebuildEveryStep;
+  return studies::baseAndColumn(c, 150, 11, 3.0, 1.1, aids);
 }
 
 }  // namespace

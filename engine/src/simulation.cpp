@@ -54,6 +54,7 @@ enum : uint8_t { kNearSide = 1, kNearFloor = 2 };
 
 struct Simulation::Impl {
   SceneConfig cfg;
+  EngineAids aids;
   // Particle state in the engine's own order (spatial order, mobile grains first); `order`
   // maps a slot to the index the outside knows the particle by (its insertion index).
   ParticleArrays p;
@@ -118,10 +119,10 @@ struct Simulation::Impl {
 void Simulation::Impl::configure() {
   const ContactParams& c = cfg.contact;
   lc = {c.kn, c.kt, c.gamma_n, c.gamma_t, cfg.dt, 1.0 / c.d_ref};
-  pairFriction = c.pairFriction() || cfg.extraWork.tangential;
-  wallFriction = (c.wallFriction() || cfg.extraWork.tangential) && (cfg.cylinderRadius > 0 || cfg.hasFloor);
+  pairFriction = c.pairFriction() || aids.extraWork.tangential;
+  wallFriction = (c.wallFriction() || aids.extraWork.tangential) && (cfg.cylinderRadius > 0 || cfg.hasFloor);
   list.keepShear = pairFriction;
-  list.listImmobilePairs = cfg.extraWork.immobilePairs;
+  list.listImmobilePairs = aids.extraWork.immobilePairs;
   classify();
 }
 
@@ -131,7 +132,7 @@ void Simulation::Impl::configure() {
 // frictionless kernels.)
 void Simulation::Impl::classify() {
   const size_t n = p.size();
-  uniform = n > 0 && !cfg.extraWork.perGrainProperties && !cfg.extraWork.immobilePairs;
+  uniform = n > 0 && !aids.extraWork.perGrainProperties && !aids.extraWork.immobilePairs;
   bool anyMobile = false;
   for (size_t i = 0; i < n && uniform; ++i) {
     if (p.radius[i] != p.radius[0]) uniform = false;
@@ -144,7 +145,7 @@ void Simulation::Impl::classify() {
     }
   }
   if (uniform) uRadius = p.radius[0];
-  const bool rot = cfg.extraWork.rotation;
+  const bool rot = aids.extraWork.rotation;
   auto pick = [&](auto law, auto u) -> RunFn {
     constexpr NormalLaw L = decltype(law)::value;
     constexpr bool U = decltype(u)::value;
@@ -325,7 +326,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const int nMob = s.nMobile;
   const double dt = s.cfg.dt, half = 0.5 * dt;
   const double halfSkin2 = 0.25 * s.cfg.skin * s.cfg.skin;
-  const bool forced = s.cfg.forceRebuildEveryStep;
+  const bool forced = s.aids.rebuildEveryStep;
   const Vec3 g = s.cfg.gravity;
   const double mu = s.cfg.contact.mu;
   const LawConstants lc = s.lc;
@@ -498,11 +499,12 @@ const ParticleArrays& Simulation::Impl::outside() const {
   return pub;
 }
 
-Simulation::Simulation(const SceneConfig& config) : impl_(std::make_unique<Impl>()) {
+Simulation::Simulation(const SceneConfig& config, const EngineAids& aids) : impl_(std::make_unique<Impl>()) {
   if (!(config.dt > 0)) throw std::invalid_argument("SceneConfig.dt must be > 0");
   if (config.skin < 0) throw std::invalid_argument("SceneConfig.skin must be >= 0");
   if (config.threads < 1) throw std::invalid_argument("SceneConfig.threads must be >= 1");
   impl_->cfg = config;
+  impl_->aids = aids;
   impl_->threadMax.assign(8 * config.threads, 0.0);
   impl_->teams.reset(config.threads, true);
   impl_->configure();
@@ -833,7 +835,7 @@ void Simulation::loadState(const EngineState& st) {
   auto freshList = [&] {
     s.list = NeighborList{};
     s.list.keepShear = s.pairFriction;
-    s.list.listImmobilePairs = s.cfg.extraWork.immobilePairs;
+    s.list.listImmobilePairs = s.aids.extraWork.immobilePairs;
   };
   // Puts the saved springs on their list entries. A spring whose pair is not listed is refused,
   // unless `dropSeparated` and the pair does not touch: its force is zero and the next step

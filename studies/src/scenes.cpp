@@ -67,8 +67,9 @@ double addLatticeColumn(Simulation& sim, double radius, double zBottom, int coun
   return top;
 }
 
-Simulation baseAndColumn(const SceneConfig& config, int count, uint64_t seed, double zBottom, double spacing) {
-  Simulation sim(config);
+Simulation baseAndColumn(const SceneConfig& config, int count, uint64_t seed, double zBottom, double spacing,
+                         const EngineAids& aids) {
+  Simulation sim(config, aids);
   std::mt19937_64 rng(seed);
   BaseSpec b;
   b.radius = config.cylinderRadius;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "silodem/engine/contact_params.h"
+#include "silodem/engine/engine_aids.h"
 #include "silodem/engine/particles.h"
 #include "silodem/engine/vec3.h"
 #include "silodem/engine/wall_program.h"
@@ -22,15 +23,6 @@ struct SceneConfig {
   ContactParams contact;
   double skin = 0.3;           // Verlet skin, d
   int threads = 1;             // OpenMP threads step() may use (see Simulation::setThreads)
-  bool forceRebuildEveryStep = false;  // testing aid: rebuild the list every step
-  // Benchmark aids (`silodem bench --savings`): do work this scene does not need, to measure
-  // what skipping it saves. The trajectory is the same either way (test_engine checks it).
-  struct ExtraWork {
-    bool tangential = false;     // the frictional kernels and their springs even at mu = 0
-    bool rotation = false;       // integrate rotation even where no torque can arise
-    bool immobilePairs = false;  // list (and compute) pairs of two immobile base grains
-    bool perGrainProperties = false;  // read radius and mass per grain even when all are alike
-  } extraWork;
 };
 
 // A contact as seen from outside the engine, for stress, zeta and wall measurements.
@@ -100,7 +92,8 @@ const char* engineIsa();
 
 class Simulation {
  public:
-  explicit Simulation(const SceneConfig& config);
+  // `aids`: test and benchmark switches (engine_aids.h); a study never sets them.
+  explicit Simulation(const SceneConfig& config, const EngineAids& aids = {});
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;

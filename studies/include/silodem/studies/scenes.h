@@ -25,9 +25,9 @@ double addLatticeColumn(Simulation& sim, double radius, double zBottom, int coun
                         std::mt19937_64& rng, double diameter = 1);
 
 // A scene of `config` (its cylinder radius) with a rough base and `count` lattice grains from
-// zBottom up: the starting point of tests and the benchmark.
+// zBottom up: the starting point of tests and the benchmark (which may pass engine aids).
 Simulation baseAndColumn(const SceneConfig& config, int count, uint64_t seed, double zBottom = 3.0,
-                         double spacing = 1.1);
+                         double spacing = 1.1, const EngineAids& aids = {});
 
 // Kinetic energy per mobile particle (translational + rotational), mgd.
 double kineticEnergyPerParticle(const Simulation& sim);

@@ -1,0 +1,19 @@
+#pragma once
+// Switches for tests and benchmarks, kept apart from SceneConfig: a scene says what is
+// simulated; these make the engine work harder than its scene needs, to check or measure it.
+// None of them changes a trajectory (test_extra_work, test_neighbor check it).
+namespace silodem {
+
+struct EngineAids {
+  bool rebuildEveryStep = false;  // rebuild the neighbour list every step: the skin must not matter
+  // Work the scene does not need (`silodem bench --savings`), done anyway to measure what
+  // skipping it saves.
+  struct ExtraWork {
+    bool tangential = false;          // the frictional kernels and their springs even at mu = 0
+    bool rotation = false;            // integrate rotation even where no torque can arise
+    bool immobilePairs = false;       // list (and compute) pairs of two immobile base grains
+    bool perGrainProperties = false;  // read radius and mass per grain even when all are alike
+  } extraWork;
+};
+
+}  // namespace silodem
