@@ -164,7 +164,7 @@ std::vector<std::pair<std::string, std::string>> allStudyPresets() {
 
 TEST(ConfigJson, RoundTripIsIdentityForEveryPreset) {
   auto combos = allStudyPresets();
-  ASSERT_EQ(combos.size(), 12u);
+  ASSERT_EQ(combos.size(), 16u);
   for (const auto& [study, preset] : combos) {
     SCOPED_TRACE(study + "/" + preset);
     const StudyConfig c = presetConfig(study, preset);
@@ -249,10 +249,11 @@ TEST(ConfigPresets, ListNamesFourStudiesWithThreePresets) {
   for (const StudyInfo& s : studies) {
     EXPECT_FALSE(s.description.empty());
     EXPECT_EQ(s.defaultPreset, "quick");
-    ASSERT_EQ(s.presets.size(), 3u);
+    ASSERT_EQ(s.presets.size(), 4u);
     EXPECT_EQ(s.presets[0].name, "quick");
     EXPECT_EQ(s.presets[1].name, "paper");
     EXPECT_EQ(s.presets[2].name, "tiny");
+    EXPECT_EQ(s.presets[3].name, "paper-geometry");
     for (const PresetInfo& p : s.presets) EXPECT_FALSE(p.description.empty());
   }
 }
@@ -283,6 +284,17 @@ TEST(ConfigPresets, ValuesOfTheBrief) {
   EXPECT_EQ(pd.sweep.speeds, (std::vector<double>{-0.1, -1e-2, -1e-3, -1e-4, -1e-5}));
   EXPECT_EQ(pd.sweep.move_time, 1000);
   EXPECT_EQ(pd.sweep.snapshot_distances, (std::vector<double>{0.1, 1, 10}));
+
+  // The paper's scene at its fast walls only (issue: a paper-geometry run this machine finishes).
+  const StudyConfig gu = presetConfig("upward-sweep", "paper-geometry");
+  EXPECT_EQ(gu.packing.n, 50000);
+  EXPECT_EQ(gu.packing.radius, 10);
+  EXPECT_EQ(gu.packing.replicas, 1);
+  EXPECT_EQ(gu.packing.settle_threshold, PackingConfig{}.settle_threshold);  // the paper's 1e-8
+  EXPECT_EQ(gu.sweep.speeds, (std::vector<double>{0.1, 0.01}));
+  EXPECT_EQ(gu.sweep.move_distance, 2);
+  EXPECT_EQ(presetConfig("downward-sweep", "paper-geometry").sweep.speeds, (std::vector<double>{-0.1, -0.01}));
+  EXPECT_EQ(presetConfig("downward-sweep", "paper-geometry").sweep.move_distance, 2);
 
   const StudyConfig tu = presetConfig("upward-sweep", "tiny");
   EXPECT_EQ(tu.packing.n, 400);

@@ -39,7 +39,7 @@ const std::vector<ConfigField> kFields = {
      "the study to run: pour, upward-sweep, downward-sweep or tradeoff (chosen on the command line)",
      "one of the studies of `silodem list`; a --config file or --set may repeat the command line's, not change it"},
     {"preset", [](StudyConfig& c) -> FieldRef { return &c.preset; }, "", {}, kStudyAll,
-     "the preset the other fields start from: quick, paper or tiny (chosen on the command line)",
+     "the preset the other fields start from: quick, paper, tiny or paper-geometry (chosen on the command line)",
      "a preset of the study; a --config file or --set may repeat the command line's, not change it"},
     {"threads", [](StudyConfig& c) -> FieldRef { return &c.threads; }, "", geLe(1, kMaxThreads), kStudyAll,
      "OpenMP threads of the engine"},

@@ -128,6 +128,31 @@ const PresetRow kPresets[] = {
        t.noise_replicas = 1;
        t.seed_replica = false;
      }},
+    {"paper-geometry",
+     "the paper's N = 50000 in R = 10 d, one replica, its fast walls only: up 0.1 and 0.01 d/tau, down -0.1 and "
+     "-0.01 d/tau, each over 2 d; hours on 2 cores",
+     "the quick grid (this preset is the paper's scene for the wall studies)",
+     [](StudyConfig& c) {
+       c.packing.n = 50000;
+       c.packing.radius = 10;
+       c.packing.replicas = 1;
+       c.packing.settle_max_time = 1000;
+       // As quick: the last 1e-8 of kinetic energy after a fast move can take tens of tau to
+       // drain, so relaxations stop at 1e-7 mgd per grain (the packing still starts at 1e-8).
+       c.sweep.relax_threshold = 1e-7;
+       c.sweep.relax_max_time = 30;
+     },
+     [](SweepConfig& s) {
+       s.speeds = {0.1, 0.01};
+       s.move_distance = 2;
+       s.snapshot_distances = {0.3, 1.0, 1.6};
+     },
+     [](SweepConfig& s) {
+       s.speeds = {-0.1, -0.01};
+       s.move_distance = 2;
+       s.snapshot_distances = {0.01, 0.1, 1.0};
+     },
+     [](TradeoffConfig& t) { t.replicas = 3; }},
 };
 
 enum class Direction { None, Up, Down, Grid };
