@@ -489,6 +489,7 @@ TEST(LammpsDeck, TheTinyUpwardSweepRunByLammpsAgreesWithSilodemWithinTheNoise) {
     EXPECT_LE(std::fabs(theirs - mean), 4 * sd * std::sqrt(1.0 + 1.0 / K)) << q.name;
   }
   EXPECT_EQ(lmp.provenance.engine, "LAMMPS");
+  EXPECT_EQ(lmp.provenance.pouredBy, "silodem");
   EXPECT_TRUE(lmp.runs[0].relaxedToThreshold);
   std::error_code ec;
   if (!HasFailure()) fs::remove_all(dir, ec);

@@ -159,6 +159,7 @@ TEST(LammpsPour, ThePouredPackingIsSilodemsWithinTheNoiseAndItsRestartKeepsEvery
   const studies::StudyResult imported =
       studies::studyResultFromJson(studies::importLammps(dir.string(), (dir / "imported").string(), {"t", "t", "t"}));
   ASSERT_EQ(imported.packings.size(), 1u);
+  EXPECT_EQ(imported.provenance.pouredBy, "lammps");
   ASSERT_TRUE(imported.packings[0].pour.has_value());
   const studies::PourInfo& rec = *imported.packings[0].pour;
   const double rate = studies::lammpsPourPlan(cfg).rate;

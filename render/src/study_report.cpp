@@ -163,6 +163,8 @@ void StudyFigures::writeTheReport() {
     r.facts.push_back({"engine", p.engineVersion + " on " + std::to_string(p.ranks) + " MPI rank" +
                                      (p.ranks == 1 ? "" : "s") + "; the wall time and speed are its own"});
     r.facts.push_back({"imported from", folderName(p.source) + " (the export folder)"});
+    r.facts.push_back(
+        {"packings poured by", p.pouredBy == "lammps" ? "LAMMPS (fix pour, onto silodem's base)" : "silodem"});
     r.facts.push_back({"measured by", "silodem " + p.version + ", commit " + p.commit + ", " + p.buildType + " build"});
   } else {
     r.facts.push_back({"threads", std::to_string(p.threads)});

@@ -371,6 +371,7 @@ nlohmann::json importLammps(const std::string& exportDir, const std::string& out
     prov.threads = 1;
     prov.startTime = isoNow();
     prov.engine = "LAMMPS";
+    prov.pouredBy = m.pouredBy;
     prov.source = fs::absolute(exportDir).lexically_normal().string();
     result.replicas = static_cast<int>(m.packings.size());
     double seconds = 0;

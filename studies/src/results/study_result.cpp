@@ -19,7 +19,11 @@ json toJson(const ProvenanceResult& p) {
   }
   // Only an imported run names its engine; a silodem run is silodem's.
   if (p.engine != "silodem")
-    j["engine"] = {{"name", p.engine}, {"version", p.engineVersion}, {"ranks", p.ranks}, {"source", p.source}};
+    j["engine"] = {{"name", p.engine},
+                   {"version", p.engineVersion},
+                   {"ranks", p.ranks},
+                   {"source", p.source},
+                   {"poured_by", p.pouredBy}};
   return j;
 }
 
@@ -43,6 +47,8 @@ ProvenanceResult provenanceFromJson(const json& j) {
     p.engineVersion = readMember<std::string>(e, "version");
     p.ranks = readMember<int>(e, "ranks");
     p.source = readMember<std::string>(e, "source");
+    // Absent in imports written before LAMMPS could pour: silodem poured those.
+    p.pouredBy = e.contains("poured_by") ? readMember<std::string>(e, "poured_by") : "silodem";
   }
   return p;
 }

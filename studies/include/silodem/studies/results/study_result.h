@@ -31,6 +31,7 @@ struct ProvenanceResult {
   // The engine that ran the steps: "silodem", or "LAMMPS" for a run imported from LAMMPS's
   // dumps (lammps_import.h), with its version line, its MPI ranks and the export folder.
   std::string engine = "silodem", engineVersion;
+  std::string pouredBy = "silodem";  // an import: who poured its packings, "silodem" or "lammps"
   int ranks = 0;
   std::string source;
 };
