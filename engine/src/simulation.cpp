@@ -17,6 +17,7 @@
 #include "spatial_order.h"
 #include "stage_clock.h"
 #include "team_chooser.h"
+#include "walls.h"
 
 namespace silodem {
 
@@ -62,8 +63,8 @@ struct Simulation::Impl {
   int nMobile = 0;             // slots [0, nMobile) hold the mobile grains (once ordered)
   NeighborList list;
   ForceBlocks blocks;
-  std::vector<Vec3> wallShear, floorShear;   // per-slot wall springs
-  std::vector<double> wallFz, floorFz;       // per-slot wall force z, for observables
+  CylinderWall side;  // its springs and last vertical forces per slot (walls.h)
+  PlaneWall floor;
   std::vector<int32_t> wallCand;             // slots that may touch a wall before the next build
   std::vector<uint8_t> wallFlags;            // per slot: kNearSide | kNearFloor
   int32_t candStart[ForceBlocks::kBlocks + 1] = {};  // first candidate of each block
@@ -123,6 +124,9 @@ void Simulation::Impl::configure() {
   wallFriction = (c.wallFriction() || aids.extraWork.tangential) && (cfg.cylinderRadius > 0 || cfg.hasFloor);
   list.keepShear = pairFriction;
   list.listImmobilePairs = aids.extraWork.immobilePairs;
+  side.radius = cfg.cylinderRadius;
+  floor.exists = cfg.hasFloor;
+  floor.z = cfg.floorZ;
   classify();
 }
 
@@ -164,11 +168,11 @@ void Simulation::Impl::classify() {
 void Simulation::Impl::ensureSizes() {
   const size_t n = p.size();
   if (wallFriction) {
-    wallShear.resize(n);
-    floorShear.resize(n);
+    side.springs.resize(n);
+    floor.springs.resize(n);
   }
-  wallFz.resize(n);
-  floorFz.resize(n);
+  side.fz.resize(n);
+  floor.fz.resize(n);
   wallFlags.resize(n);
 }
 
@@ -192,9 +196,9 @@ void Simulation::Impl::reorderParticles() {
   std::vector<uint8_t> su;
   std::vector<int64_t> si;
   std::vector<int32_t> s32;
-  for (auto* v : {&p.pos, &p.vel, &p.omega, &p.force, &p.torque, &wallShear, &floorShear, &list.buildPos})
+  for (auto* v : {&p.pos, &p.vel, &p.omega, &p.force, &p.torque, &side.springs, &floor.springs, &list.buildPos})
     permute(*v, perm, sv);
-  for (auto* v : {&p.radius, &p.invMass, &p.invInertia, &p.mass, &wallFz, &floorFz}) permute(*v, perm, sd);
+  for (auto* v : {&p.radius, &p.invMass, &p.invInertia, &p.mass, &side.fz, &floor.fz}) permute(*v, perm, sd);
   permute(p.immobile, perm, su);
   permute(p.id, perm, si);
   permute(order, perm, s32);
@@ -205,7 +209,7 @@ void Simulation::Impl::reorderParticles() {
 
 void Simulation::Impl::findWallCandidates() {
   const int n = static_cast<int>(p.size());
-  const double R = cfg.cylinderRadius, skin = cfg.skin;
+  const double R = side.radius, skin = cfg.skin;
   wallCand.clear();
   std::fill(wallFlags.begin(), wallFlags.end(), 0);
   for (int k = 0; k < n; ++k) {
@@ -213,19 +217,19 @@ void Simulation::Impl::findWallCandidates() {
     if (!p.immobile[k]) {
       const Vec3 r = list.buildPos[k];
       const double a = p.radius[k];
-      if (R > 0 && std::sqrt(r.x * r.x + r.y * r.y) + a > R - skin) near |= kNearSide;
-      if (cfg.hasFloor && r.z - cfg.floorZ - a < skin) near |= kNearFloor;
+      if (side.present() && std::sqrt(r.x * r.x + r.y * r.y) + a > R - skin) near |= kNearSide;
+      if (floor.present() && r.z - floor.z - a < skin) near |= kNearFloor;
     }
     // A grain too far from a wall at the build to touch it before the next build (it moves
     // less than half the skin) is not touching it now either: its spring is cleared here, as
     // its wall test would clear it this step.
     if (!(near & kNearSide)) {
-      wallFz[k] = 0;
-      if (wallFriction) wallShear[k] = {};
+      side.fz[k] = 0;
+      if (wallFriction) side.springs[k] = {};
     }
     if (!(near & kNearFloor)) {
-      floorFz[k] = 0;
-      if (wallFriction) floorShear[k] = {};
+      floor.fz[k] = 0;
+      if (wallFriction) floor.springs[k] = {};
     }
     wallFlags[k] = near;
     if (near) wallCand.push_back(k);
@@ -263,11 +267,11 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
   const double m = p.mass[i];
   // Only a real step records the wall forces for observe(); an evaluation (contacts()) reads.
   if constexpr (Update) {
-    wallFz[i] = 0;
-    floorFz[i] = 0;
+    side.fz[i] = 0;
+    floor.fz[i] = 0;
   }
-  const double R = cfg.cylinderRadius;
-  if (R > 0 && (near & kNearSide)) {
+  const double R = side.radius;
+  if (side.present() && (near & kNearSide)) {
     const double rho2 = r.x * r.x + r.y * r.y;
     const double lim = R - a;
     if (lim <= 0 || rho2 > lim * lim) {
@@ -276,32 +280,32 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
       const Vec3 n = rho > 0 ? Vec3{-r.x / rho, -r.y / rho, 0} : Vec3{1, 0, 0};
       const Vec3 vrel = v - Vec3{0, 0, vWall} - a * cross(w, n);
       Vec3 scratch{};
-      Vec3& s = WF ? wallShear[i] : scratch;
+      Vec3& s = WF ? side.springs[i] : scratch;
       const ContactResult c =
           contactForce<L, WF, Update>(rho + a - R, n, vrel, m, cfg.contact.mu_wall, lc, s);
       F += c.force;
       if constexpr (WF) T -= a * c.nxFt;
-      if constexpr (Update) wallFz[i] = c.force.z;
+      if constexpr (Update) side.fz[i] = c.force.z;
       // The branch runs from the contact point on the wall to the centre, as the floor's does.
       if (rec) rec[(*nrec)++] = {ContactKind::SideWall, i, -1, (R - rho) * n, c.force, c.fn, c.ft, rho + a - R};
     } else if constexpr (WF && Update) {
-      wallShear[i] = {};
+      side.springs[i] = {};
     }
   }
-  if (cfg.hasFloor && (near & kNearFloor)) {
-    const double h = r.z - cfg.floorZ;
+  if (floor.present() && (near & kNearFloor)) {
+    const double h = r.z - floor.z;
     if (h < a) {
       const Vec3 n{0, 0, 1};
       const Vec3 vrel = v - a * cross(w, n);
       Vec3 scratch{};
-      Vec3& s = WF ? floorShear[i] : scratch;
+      Vec3& s = WF ? floor.springs[i] : scratch;
       const ContactResult c = contactForce<L, WF, Update>(a - h, n, vrel, m, cfg.contact.mu_wall, lc, s);
       F += c.force;
       if constexpr (WF) T -= a * c.nxFt;
-      if constexpr (Update) floorFz[i] = c.force.z;
+      if constexpr (Update) floor.fz[i] = c.force.z;
       if (rec) rec[(*nrec)++] = {ContactKind::Floor, i, -1, h * n, c.force, c.fn, c.ft, a - h};
     } else if constexpr (WF && Update) {
-      floorShear[i] = {};
+      floor.springs[i] = {};
     }
   }
 }
@@ -622,8 +626,8 @@ size_t Simulation::memoryBytes() const {
   for (const ParticleArrays* a : arrays)
     b += vb(a->pos) + vb(a->vel) + vb(a->omega) + vb(a->force) + vb(a->torque) + vb(a->radius) +
          vb(a->invMass) + vb(a->invInertia) + vb(a->immobile) + vb(a->mass) + vb(a->id);
-  b += vb(s.order) + vb(s.slotOf) + vb(s.wallShear) + vb(s.floorShear) + vb(s.wallFz) +
-       vb(s.floorFz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
+  b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
+       vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
        vb(s.seeds_.partner) + vb(s.seeds_.shear);
   return b + s.list.bytes() + s.blocks.bytes();
 }
@@ -640,8 +644,8 @@ Observables Simulation::observe() const {
     }
     o.kineticTranslational += 0.5 * p.mass[i] * norm2(p.vel[i]);
     o.kineticRotational += 0.5 / p.invInertia[i] * norm2(p.omega[i]);
-    o.baseLoad += s.floorFz[i];
-    o.sideWallLoad += s.wallFz[i];
+    o.baseLoad += s.floor.fz[i];
+    o.sideWallLoad += s.side.fz[i];
     ++o.mobileCount;
     o.mobileMass += p.mass[i];
   }
@@ -775,8 +779,8 @@ EngineState Simulation::saveState() const {
         if (sh.x != 0 || sh.y != 0 || sh.z != 0) st.pairSprings.push_back({s.order[i], s.order[s.list.partner[e]], sh});
       }
   }
-  st.sideWallSprings = outsideOrder(s.wallShear);
-  st.floorSprings = outsideOrder(s.floorShear);
+  st.sideWallSprings = outsideOrder(s.side.springs);
+  st.floorSprings = outsideOrder(s.floor.springs);
   return st;
 }
 
@@ -821,15 +825,15 @@ void Simulation::loadState(const EngineState& st) {
   s.programStart = st.programStart;
   s.program = st.program;
   s.steps = st.stepCount;
-  s.wallShear.clear();
-  s.floorShear.clear();
+  s.side.springs.clear();
+  s.floor.springs.clear();
   s.ensureSizes();
   if (s.wallFriction) {
-    if (st.sideWallSprings.size() == n) inside(st.sideWallSprings, s.wallShear);
-    if (st.floorSprings.size() == n) inside(st.floorSprings, s.floorShear);
+    if (st.sideWallSprings.size() == n) inside(st.sideWallSprings, s.side.springs);
+    if (st.floorSprings.size() == n) inside(st.floorSprings, s.floor.springs);
   }
-  std::fill(s.wallFz.begin(), s.wallFz.end(), 0.0);
-  std::fill(s.floorFz.begin(), s.floorFz.end(), 0.0);
+  std::fill(s.side.fz.begin(), s.side.fz.end(), 0.0);
+  std::fill(s.floor.fz.begin(), s.floor.fz.end(), 0.0);
   s.classify();
   s.pubStale = true;
   auto freshList = [&] {
