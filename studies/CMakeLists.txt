@@ -48,6 +48,7 @@ add_library(silodem_studies
   src/lammps_deck.cpp
   src/lammps_dump.cpp
   src/lammps_import.cpp
+  src/lammps_input_lines.cpp
   src/lammps_pour.cpp
 )
 target_include_directories(silodem_studies PUBLIC include PRIVATE src)

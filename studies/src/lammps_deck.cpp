@@ -24,9 +24,6 @@ namespace {
 
 using lammps_lines::number;
 
-std::string num(double x) { return number(x); }
-std::string num(int64_t x) { return number(x); }
-
 std::string dataFileOf(int replica) { return "packing" + std::to_string(replica) + ".data"; }
 
 // min(a, b) of two equal-style variables, which LAMMPS's formulas do not have.
@@ -34,82 +31,7 @@ std::string minOf(const std::string& a, const std::string& b) {
   return "(" + a + "<" + b + ")*" + a + "+(" + a + ">=" + b + ")*" + b;
 }
 
-// kn kt gamma_n gamma_t mu dampflag, as gran/hooke/history and wall/gran take them. LAMMPS
-// damps the tangential motion only with dampflag 1; silodem's gamma_t = 0 is dampflag 0.
-std::string lawArgs(const ContactParams& c, double mu) {
-  return num(c.kn) + " " + num(c.kt) + " " + num(c.gamma_n) + " " + num(c.gamma_t) + " " + num(mu) + " " +
-         (c.gamma_t > 0 ? "1" : "0");
-}
-
-// The columns of the grain dumps: lammps_import.cpp reads them by these names.
-const char* kGrainColumns =
-    "id type radius mass x y z vx vy vz omegax omegay omegaz "
-    "f_side[1] f_side[2] f_side[3] f_side[4] f_side[5] f_side[6] f_side[7] "
-    "f_floor[1] f_floor[2] f_floor[3] f_floor[4] f_floor[5] f_floor[6] f_floor[7] "
-    "c_st[1] c_st[2] c_st[3] c_st[4] c_st[5] c_st[6]";
-
 }  // namespace
-
-namespace lammps_lines {
-
-std::string number(double x) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", x);
-  return b;
-}
-
-std::string number(int64_t x) { return std::to_string(x); }
-
-std::string scene(const StudyConfig& cfg, const std::string& file, bool restart, int64_t thermoEvery) {
-  const ContactParams& c = cfg.model.contact;
-  std::string s;
-  auto line = [&s](const std::string& l) { s += l + "\n"; };
-  if (restart) {
-    // The restart holds the units, atom style, box, groups, pair style and its springs;
-    // re-issuing the pair style would be harmless only while LAMMPS keeps a same-style pair.
-    line("read_restart " + file + "\nreset_timestep 0\ncomm_modify vel yes");
-  } else {
-    line("units lj\natom_style sphere\ndimension 3\nboundary f f m\nnewton off\ncomm_modify vel yes");
-    line("read_data " + file);
-    line("group base type 2\ngroup mobile subtract all base");
-    line("pair_style gran/hooke/history " + lawArgs(c, c.mu));
-    line("pair_coeff * *");
-  }
-  line("neighbor " + num(cfg.model.skin) + " bin");
-  line("neigh_modify delay 0 every 1 check yes exclude type 2 2");
-  line("timestep " + num(cfg.model.dt));
-  line("fix frz base freeze");
-  line("fix integrate mobile nve/sphere");
-  line("fix g mobile gravity 1.0 vector 0 0 -1");
-  line("fix floor mobile wall/gran hooke/history " + lawArgs(c, c.mu_wall) + " zplane " + num(sceneFor(cfg).floorZ) +
-       " NULL contacts");
-  line("variable zw equal 0");
-  line("region can cylinder z 0 0 " + num(cfg.packing.radius) + " INF INF side in move NULL NULL v_zw units box");
-  line("fix side mobile wall/gran/region hooke/history " + lawArgs(c, c.mu_wall) + " region can contacts");
-  line("compute kem mobile ke\ncompute rot mobile erotate/sphere");
-  // LAMMPS's own per-atom stress (stress x volume, tension positive), kinetic and pair parts:
-  // for the dumps' users. The walls' forces are not in it, so the import computes each grain's
-  // stress from the contacts instead (grain_stress.h); the two agree away from the walls.
-  line("compute st all stress/atom NULL ke pair");
-  // No mobile grain yet (a pour's start): 0, not a division by zero.
-  line("variable keg equal (c_kem+c_rot)/(count(mobile)+(count(mobile)==0))");
-  line("thermo_style custom step time v_keg\nthermo_modify norm no lost error\nthermo " + num(thermoEvery));
-  return s;
-}
-
-std::string pairComputes() {
-  return "compute pl all pair/local dist force fx fy fz p1 p2 p3 p4\ncompute pp all property/local patom1 patom2\n";
-}
-
-std::string dumps(const std::string& grainFiles, const std::string& pairFiles) {
-  return "dump grains all custom 1 " + grainFiles + " " + kGrainColumns +
-         "\ndump_modify grains format float %.17g\n"
-         "dump pairs all local 1 " + pairFiles +
-         " c_pp[1] c_pp[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] c_pl[7] c_pl[8] c_pl[9]"
-         "\ndump_modify pairs format float %.17g\n";
-}
-
-}  // namespace lammps_lines
 
 void checkLammpsExportable(const StudyConfig& cfg) {
   if (cfg.study == "tradeoff")
@@ -150,19 +72,19 @@ std::string lammpsDataText(const ParticleArrays& p, double cylinderRadius, doubl
   for (size_t i = 0; i < p.size(); ++i) zTop = std::max(zTop, p.pos[i].z + p.radius[i]);
   zTop = std::max(zTop, boxTop - 10);
   const double R = cylinderRadius + 1;
-  std::string s = title + "\n\n" + std::to_string(p.size()) + " atoms\n2 atom types\n\n" + num(-R) + " " + num(R) +
-                  " xlo xhi\n" + num(-R) + " " + num(R) + " ylo yhi\n" + num(floorZ - 1) + " " + num(zTop + 10) +
+  std::string s = title + "\n\n" + std::to_string(p.size()) + " atoms\n2 atom types\n\n" + number(-R) + " " + number(R) +
+                  " xlo xhi\n" + number(-R) + " " + number(R) + " ylo yhi\n" + number(floorZ - 1) + " " + number(zTop + 10) +
                   " zlo zhi\n\nAtoms # sphere\n\n";
   for (size_t i = 0; i < p.size(); ++i) {
     const double d = 2 * p.radius[i];
     const double density = p.mass[i] / (M_PI / 6 * d * d * d);
-    s += std::to_string(p.id[i] + 1) + " " + (p.immobile[i] ? "2" : "1") + " " + num(d) + " " + num(density) + " " +
-         num(p.pos[i].x) + " " + num(p.pos[i].y) + " " + num(p.pos[i].z) + "\n";
+    s += std::to_string(p.id[i] + 1) + " " + (p.immobile[i] ? "2" : "1") + " " + number(d) + " " + number(density) + " " +
+         number(p.pos[i].x) + " " + number(p.pos[i].y) + " " + number(p.pos[i].z) + "\n";
   }
   s += "\nVelocities\n\n";
   for (size_t i = 0; i < p.size(); ++i)
-    s += std::to_string(p.id[i] + 1) + " " + num(p.vel[i].x) + " " + num(p.vel[i].y) + " " + num(p.vel[i].z) + " " +
-         num(p.omega[i].x) + " " + num(p.omega[i].y) + " " + num(p.omega[i].z) + "\n";
+    s += std::to_string(p.id[i] + 1) + " " + number(p.vel[i].x) + " " + number(p.vel[i].y) + " " + number(p.vel[i].z) + " " +
+         number(p.omega[i].x) + " " + number(p.omega[i].y) + " " + number(p.omega[i].z) + "\n";
   return s;
 }
 
@@ -173,7 +95,7 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, LammpsR
   std::string s;
   auto line = [&s](const std::string& l) { s += l + "\n"; };
   line("# silodem export: " + cfg.study + ", " + run.tag + " (replica " + std::to_string(run.replica) +
-       "), v_s = " + num(run.speed) + " d/tau. Generated; see README and manifest.json.");
+       "), v_s = " + number(run.speed) + " d/tau. Generated; see README and manifest.json.");
   s += lammps_lines::scene(cfg, run.data, start == LammpsRunStart::Restart, S);
   // The side wall: a cylinder region displaced by v_s dt min(step, M - 1), so that its
   // velocity in the forces of step n is v_s for n = 1 .. M - 1 and zero after, as silodem's
@@ -181,18 +103,17 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, LammpsR
   // formula replaces the zero after it (an equal-style variable may be redefined; the region
   // reads it each step).
   const int64_t C = std::max<int64_t>(0, M - 1);
-  const std::string moving = "variable zw equal \"" + num(run.speed * dt) + "*(step>0)*((step<" + num(C) +
-                             ")*step+(step>=" + num(C) + ")*" + num(C) + ")\"";
+  const std::string moving = "variable zw equal \"" + number(run.speed * dt) + "*(step>0)*((step<" + number(C) +
+                             ")*step+(step>=" + number(C) + ")*" + number(C) + ")\"";
   if (preload) {
     const int64_t steps = std::max<int64_t>(1, std::llround(cfg.packing.settle_max_time / dt));
     line("# Preload: the springs of the packing's contacts are not in the data file; settle again, wall at rest.");
-    line("fix preload all halt " + num(S) + " v_keg <= " + num(cfg.packing.settle_threshold) + " error continue");
-    line("run " + num(steps));
+    line("fix preload all halt " + number(S) + " v_keg <= " + number(cfg.packing.settle_threshold) + " error continue");
+    line("run " + number(steps));
     line("unfix preload");
     line("reset_timestep 0");
   }
   line(moving);
-  s += lammps_lines::pairComputes();
   // The next dump step after `step`: the next snapshot (moving ones, then the stop) or series
   // sample (every S steps while moving, then every S steps from the stop), whichever comes first.
   std::vector<int64_t> snaps;
@@ -201,25 +122,25 @@ std::string lammpsRunInput(const StudyConfig& cfg, const LammpsRun& run, LammpsR
   std::string next;
   int64_t previous = 0;
   for (int64_t k : snaps) {
-    next += "(step>=" + num(previous) + ")*(step<" + num(k) + ")*" + num(k) + "+";
+    next += "(step>=" + number(previous) + ")*(step<" + number(k) + ")*" + number(k) + "+";
     previous = k;
   }
   const int64_t beyond = end + S;
-  next += "(step>=" + num(M) + ")*" + num(beyond);
+  next += "(step>=" + number(M) + ")*" + number(beyond);
   line("variable snapnext equal \"" + next + "\"");
-  line("variable a equal (floor(step/" + num(S) + ")+1)*" + num(S));
-  line("variable sernext equal \"(step<" + num(M) + ")*((v_a<=" + num(M) + ")*v_a+(v_a>" + num(M) + ")*" +
-       num(M + S) + ")+(step>=" + num(M) + ")*(" + num(M) + "+(floor((step-" + num(M) + ")/" + num(S) + ")+1)*" +
-       num(S) + ")\"");
+  line("variable a equal (floor(step/" + number(S) + ")+1)*" + number(S));
+  line("variable sernext equal \"(step<" + number(M) + ")*((v_a<=" + number(M) + ")*v_a+(v_a>" + number(M) + ")*" +
+       number(M + S) + ")+(step>=" + number(M) + ")*(" + number(M) + "+(floor((step-" + number(M) + ")/" + number(S) + ")+1)*" +
+       number(S) + ")\"");
   line("variable nxt equal \"" + minOf("v_snapnext", "v_sernext") + "\"");
   s += lammps_lines::dumps(run.dumpDir + "/grains.*.dump", run.dumpDir + "/pairs.*.dump");
   line("dump_modify grains every v_nxt first yes\ndump_modify pairs every v_nxt first yes");
   // silodem's relaxation checks: at the stop and every S steps after it, ending when the
   // kinetic energy per grain is at the threshold or below.
-  line("variable settled equal \"(step>=" + num(M) + ")*(((step-" + num(M) + ")%" + num(S) + ")==0)*(v_keg<=" +
-       num(cfg.sweep.relax_threshold) + ")\"");
-  line("fix relaxed all halt " + num(std::gcd(M, S)) + " v_settled > 0.5 error continue");
-  line("run " + num(end));
+  line("variable settled equal \"(step>=" + number(M) + ")*(((step-" + number(M) + ")%" + number(S) + ")==0)*(v_keg<=" +
+       number(cfg.sweep.relax_threshold) + ")\"");
+  line("fix relaxed all halt " + number(std::gcd(M, S)) + " v_settled > 0.5 error continue");
+  line("run " + number(end));
   return s;
 }
 

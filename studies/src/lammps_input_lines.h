@@ -19,11 +19,8 @@ std::string number(int64_t x);
 // have the same IDs and styles in every input, so a restart gives them their springs back.
 std::string scene(const StudyConfig& cfg, const std::string& file, bool restart, int64_t thermoEvery);
 
-// The computes of the pair dumps, once an input.
-std::string pairComputes();
-
-// A grain dump and a pair dump named `grains`/`pairs` into these files, every step, with every
-// digit; the import reads their columns by name.
+// A grain dump and a pair dump named `grains`/`pairs` into these files (with the pair computes
+// they read), every step, with every digit; the import reads their columns by name.
 std::string dumps(const std::string& grainFiles, const std::string& pairFiles);
 
 }  // namespace silodem::studies::lammps_lines

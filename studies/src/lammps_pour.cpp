@@ -14,9 +14,10 @@ using lammps_lines::number;
 
 constexpr double kGrainVolume = M_PI / 6.0;  // d^3: fix pour's volume of a grain of diameter 1 d
 
-}  // namespace
-
+// The LAMMPS seed of a silodem seed: fix pour takes 1 .. 2^31 - 2.
 int64_t lammpsPourSeed(uint64_t seed) { return 1 + static_cast<int64_t>(seed % 2147483646ULL); }
+
+}  // namespace
 
 LammpsPourPlan lammpsPourPlan(const StudyConfig& cfg) {
   const PackingConfig& pc = cfg.packing;
@@ -97,7 +98,6 @@ std::string lammpsPourInput(const StudyConfig& cfg, const LammpsPourPlan& p, int
   line("print \"silodem-pour: ended at step $(step), kinetic energy per grain $(v_keg:%.17g)\"");
   line("write_restart " + restart);
   // The packing as poured, with the forces a run's setup gives it: a run's step-0 dump is the same.
-  s += lammps_lines::pairComputes();
   s += lammps_lines::dumps(dumpDir + "/grains.dump", dumpDir + "/pairs.dump");
   line("run 0");
   return s;

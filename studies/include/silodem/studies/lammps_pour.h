@@ -42,7 +42,4 @@ LammpsPourPlan lammpsPourPlan(const StudyConfig& cfg);
 std::string lammpsPourInput(const StudyConfig& cfg, const LammpsPourPlan& plan, int replica,
                             const std::string& baseData, const std::string& restart, const std::string& dumpDir);
 
-// The LAMMPS seed of a silodem seed: fix pour takes 1 .. 2^31 - 2.
-int64_t lammpsPourSeed(uint64_t seed);
-
 }  // namespace silodem::studies
