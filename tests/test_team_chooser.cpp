@@ -42,6 +42,27 @@ TEST(TeamChooser, BusyMachineMovesToOneThreadAndBack) {
   EXPECT_EQ(c.active(), 2);
 }
 
+// The "never slower than one thread" on a busy machine: 50,000 steps (a run of about
+// 15 s at 3,000 grains) cost at most 2 % more than one thread alone. The first stretch and the
+// first probe are 50 steps each, and lost probes back off eightfold: the wrong team runs
+// 50 steps at the start and two 50-step probes later, 150 steps at six times the cost.
+TEST(TeamChooser, BusyMachineFromTheStartCostsUnderTwoPercent) {
+  TeamChooser c;
+  c.reset(2, true);
+  double units = 0;
+  int64_t total = 0;
+  while (total < 50000) {
+    int64_t steps = 200;
+    const int team = c.next(&steps);
+    const double perStep = team == 2 ? 6.0 : 1.0;
+    units += steps * perStep;
+    total += steps;
+    c.record(team, steps, 1e-4 * steps * perStep);
+  }
+  EXPECT_EQ(c.active(), 1);
+  EXPECT_LT(units / static_cast<double>(total), 1.02);
+}
+
 TEST(TeamChooser, SmallGainsOrShortChunksDoNotSwitch) {
   TeamChooser c;
   c.reset(2, true);

@@ -4,11 +4,13 @@
 // the other at every barrier. Since any thread count gives bit-identical results, the team can
 // change at any time, so it is chosen by measurement: the step keeps timing its chunks, now
 // and then runs a short probe (kProbeSteps) on the other team size (all allowed threads, or
-// one), and switches when that is clearly faster. The first probe comes after two chunks;
-// then at least every kMaxProbeSeconds of stepping, so that a large scene, whose chunks take
-// long, does not stay for minutes on the wrong team after the load has changed;
-// each probe that loses makes the next four times rarer (down to one in kMaxProbeEvery chunks: a fraction of
-// a percent of the steps), a probe that wins resets the interval.
+// one), and switches when that is clearly faster. The first stretch is as short as a probe
+// and the first probe follows it, so a busy machine costs the wrong team one probe's length
+// (100 steps), not whole chunks; then at least every kMaxProbeSeconds of stepping, so that a
+// large scene, whose chunks take long, does not stay for minutes on the wrong team after the
+// load has changed; each probe that loses makes the next eight times rarer (down to one in
+// kMaxProbeEvery chunks: a fraction of a percent of the steps), a probe that wins resets the
+// interval.
 #include <algorithm>
 #include <cstdint>
 
@@ -16,7 +18,7 @@ namespace silodem {
 
 class TeamChooser {
  public:
-  static constexpr int kFirstProbe = 2, kMinProbeEvery = 4, kMaxProbeEvery = 256;  // chunks (of up to 200 steps)
+  static constexpr int kFirstProbe = 1, kMinProbeEvery = 4, kMaxProbeEvery = 1024;  // chunks (of up to 200 steps)
   static constexpr int64_t kMinChunk = 40;    // steps; shorter chunks time too noisily
   static constexpr int64_t kProbeSteps = 50;  // steps a probe runs
   static constexpr double kSwitchBelow = 0.9;  // the other team must take < 90 % of the time
@@ -34,6 +36,7 @@ class TeamChooser {
   }
   // The team for the next `*steps` steps (the rest of a chunk); a probe shortens *steps.
   int next(int64_t* steps) {
+    if (adaptive_ && allowed_ > 1 && perStep_ == 0) *steps = std::min(*steps, kProbeSteps);
     probing_ = adaptive_ && allowed_ > 1 && *steps >= kMinChunk && perStep_ > 0 &&
                (sinceProbe_ >= probeEvery_ || secondsSinceProbe_ >= kMaxProbeSeconds);
     if (!probing_) return active_;
@@ -53,7 +56,7 @@ class TeamChooser {
         perStep_ = perStep;
         probeEvery_ = kMinProbeEvery;
       } else {
-        probeEvery_ = std::min(4 * probeEvery_, kMaxProbeEvery);
+        probeEvery_ = std::min(8 * probeEvery_, kMaxProbeEvery);
       }
       return;
     }
