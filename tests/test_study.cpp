@@ -16,11 +16,13 @@
 #include "silodem/studies/coarse_grain.h"
 #include "silodem/studies/config_io.h"
 #include "silodem/studies/measurements.h"
+#include "silodem/studies/pour.h"
 #include "silodem/studies/results/study_result.h"
 #include "silodem/studies/scenes.h"
 #include "silodem/studies/state_file.h"
 #include "silodem/studies/snapshot.h"
 #include "silodem/studies/study.h"
+#include "silodem/studies/wall_run.h"
 
 using namespace silodem;
 using namespace silodem::studies;
@@ -289,4 +291,43 @@ TEST_F(TinySweeps, ReplicasArePoursOfTheNextSeedsAndTheSummaryTheirStatistics) {
   EXPECT_EQ(r.bands[0].wallDistance.size(), r.bands[0].saturationMean.size());
   EXPECT_GT(r.bands[0].wallDistance.size(), 1u);
   EXPECT_TRUE(fs::exists(cache_ / "replicas" / "snapshots" / "replica1-packing.csv"));
+}
+
+// The progress line of a settle or relax carries the kinetic energy of its last check, since
+// those phases end on it, mostly long before their time bound; the other phases carry none.
+TEST(Progress, SettleAndRelaxReportTheirLastKineticEnergy) {
+  const StudyConfig cfg = resolveConfig("upward-sweep", "tiny", "", {}).config;
+  std::vector<Progress> seen;
+  RunControl control;
+  control.progressInterval = 0;
+  control.progress = [&](const Progress& p) { seen.push_back(p); };
+  const PourResult pour = pourPacking(cfg, control);
+  int settles = 0;
+  for (const Progress& p : seen) {
+    if (p.phase == "settle") {
+      ++settles;
+      // A report follows a check that did not end the settle.
+      EXPECT_GT(p.kineticEnergy, cfg.packing.settle_threshold) << "at t = " << p.simTime;
+    } else {
+      EXPECT_LT(p.kineticEnergy, 0) << p.phase;
+    }
+  }
+  EXPECT_GT(settles, 0);
+  EXPECT_LE(pour.kineticEnergy, cfg.packing.settle_threshold);
+
+  seen.clear();
+  const fs::path dir = tempDir("progress");
+  fs::create_directories(dir / "snapshots");
+  runWall(cfg, pour.state, cfg.sweep.speeds.at(0), dir.string(), "run0", control);
+  int relaxes = 0;
+  for (const Progress& p : seen) {
+    if (p.phase.rfind("relax", 0) == 0) {
+      ++relaxes;
+      EXPECT_GT(p.kineticEnergy, cfg.sweep.relax_threshold) << "at t = " << p.simTime;
+    } else {
+      EXPECT_LT(p.kineticEnergy, 0) << p.phase;
+    }
+  }
+  EXPECT_GT(relaxes, 0);
+  fs::remove_all(dir);
 }

@@ -78,6 +78,7 @@ PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkp
   // Rate and ETA count this session only (a resumed one starts part-way).
   int64_t steps0 = -1;
   double fraction0 = 0;
+  double lastKineticEnergy = -1;  // of the settle's last check, for the progress line
   auto phaseStart = t0;
   auto report = [&](const char* phase, double simTime, double fraction) {
     if (!control.progress) return;
@@ -88,7 +89,7 @@ PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkp
     const double s = std::chrono::duration<double>(now - phaseStart).count();
     const double f = fraction - fraction0;
     Progress pr{phase, simTime, 0, fraction, (particleSteps - steps0) / std::max(s, 1e-9),
-                f > 0 ? s * (1 - fraction) / f : -1};
+                f > 0 ? s * (1 - fraction) / f : -1, lastKineticEnergy};
     control.progress(pr);
   };
   auto wallSeconds = [&] { return wallBefore + std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -223,6 +224,7 @@ PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkp
   for (;;) {
     if (chunkLeft == 0) {
       res.kineticEnergy = kineticEnergyPerParticle(sim);
+      lastKineticEnergy = res.kineticEnergy;
       if (res.kineticEnergy <= pc.settle_threshold) break;
       if (sim.time() - settleStart > pc.settle_max_time) {
         std::ostringstream m;

@@ -106,7 +106,8 @@ class WallRun {
     const double s = std::chrono::duration<double>(now - wall0_).count();
     const double f = fraction - fraction0_;
     control_.progress({phase, sim_.time() - t0_, sim_.observe().wallDisplacement, fraction,
-                       (at_.particleSteps - steps0_) / std::max(s, 1e-9), f > 0 ? s * (1 - fraction) / f : -1});
+                       (at_.particleSteps - steps0_) / std::max(s, 1e-9), f > 0 ? s * (1 - fraction) / f : -1,
+                       at_.stage == "relax" ? lastKineticEnergy_ : -1});
   }
 
   void checkpoint() {
@@ -168,7 +169,8 @@ class WallRun {
   bool relax() {
     for (;;) {
       if (at_.chunkLeft == 0) {
-        if (kineticEnergyPerParticle(sim_) <= cfg_.sweep.relax_threshold) return true;
+        lastKineticEnergy_ = kineticEnergyPerParticle(sim_);
+        if (lastKineticEnergy_ <= cfg_.sweep.relax_threshold) return true;
         if (sim_.time() - at_.relaxStart >= cfg_.sweep.relax_max_time) return false;
         at_.chunkLeft = plan_.seriesSteps;
       }
@@ -201,6 +203,7 @@ class WallRun {
   const double t0_;
   const int64_t n_;
   double energyLimit_ = 0;
+  double lastKineticEnergy_ = -1;  // mgd a grain at the relax's last check, for the progress line
   std::vector<double> zInitial_;
   Position at_;
   std::vector<Snapshot> snaps_;

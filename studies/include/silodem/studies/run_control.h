@@ -14,6 +14,7 @@ struct Progress {
   double fraction = 0;      // 0..1 of the phase (settling: of its time bound)
   double rate = 0;          // particle-steps per second over the phase so far
   double etaSeconds = -1;   // < 0 unknown
+  double kineticEnergy = -1;  // mgd a grain at the last check of a settle or relax; < 0 none
 };
 
 struct RunControl {
