@@ -298,6 +298,21 @@ TEST(Results, PaperVerdictsFollowTheReplicas) {
   EXPECT_EQ(row("wall distance of the saturation-stress minimum, v_s=+0.01").verdict, "differs");
   EXPECT_EQ(row("pile height after relaxation, v_s=+0.1").verdict, "agrees");
   EXPECT_EQ(row("minimum saturation stress, v_s=+0.1").verdict, "not comparable");  // R = 5 d, not 10 d
+  // One packing (the paper-geometry preset): no interval, so only the paper's "about" (10 %).
+  auto onePackingHeight = [&](double percent) {
+    RunSummary run;
+    run.label = "v_s=+0.1";
+    run.wallVelocity = 0.1;
+    run.moveDistance = 2;
+    run.heightChangePercent = percent;
+    r.replicas = 1;
+    r.speeds = {summarizeSpeed({run})};
+    for (const PaperRow& p : compareWithPaper(r, 50000, 10).rows)
+      if (p.claim.rfind("pile height after relaxation", 0) == 0) return p.verdict;
+    return std::string();
+  };
+  EXPECT_EQ(onePackingHeight(3.4), "agrees");  // |3.4 - 3.7| <= 0.37
+  EXPECT_EQ(onePackingHeight(3.2), "differs");
   // Two replicas whose differences disagree in sign cannot tell.
   r.replicas = 2;
   r.speeds = {speed(0.1, {12.0, 11.0}, {0.3, 0.3}), speed(0.01, {11.5, 11.5}, {0.3, 0.3})};

@@ -127,12 +127,14 @@ PaperComparison compareWithPaper(const StudyResult& r, int n, double radius) {
       row.verdict = "not comparable";
       row.reason = "the wall moved less than the paper's 1 d";
     } else {
-      const double z = std::isfinite(h.sem) && h.sem > 0 ? (h.mean - 3.7) / h.sem : NAN;
-      const double t = studentT95(h.count - 1);
-      row.verdict = std::isfinite(z) && std::fabs(z) <= t ? "agrees" : "differs";
-      row.reason = std::isfinite(z) ? formatNumber(std::fabs(z), 3) + " standard errors from 3.7 % (95 % allows " +
-                                          formatNumber(t, 3) + ")"
-                                    : "one replica: compared as a single value";
+      // As the minimum stress below: the 95 % interval (none from one packing) plus the
+      // paper's "about", taken as 10 % of its value.
+      const double interval = std::isfinite(h.sem) ? studentT95(h.count - 1) * h.sem : 0;
+      const double slack = interval + 0.1 * 3.7;
+      row.verdict = std::fabs(h.mean - 3.7) <= slack ? "agrees" : "differs";
+      row.reason = "|ours - 3.7 %| = " + formatNumber(std::fabs(h.mean - 3.7), 2) + " % against " +
+                   (std::isfinite(h.sem) ? "the 95 % interval plus " : "(one packing: no interval) ") +
+                   "the paper's 'about' (10 %): " + formatNumber(slack, 2) + " %";
     }
     c.rows.push_back(row);
   }
