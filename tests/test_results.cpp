@@ -299,20 +299,26 @@ TEST(Results, PaperVerdictsFollowTheReplicas) {
   EXPECT_EQ(row("pile height after relaxation, v_s=+0.1").verdict, "agrees");
   EXPECT_EQ(row("minimum saturation stress, v_s=+0.1").verdict, "not comparable");  // R = 5 d, not 10 d
   // One packing (the paper-geometry preset): no interval, so only the paper's "about" (10 %).
-  auto onePackingHeight = [&](double percent) {
+  // The verdict of the row starting with `claim` for one packing at 0.1 d/tau over 2 d.
+  auto onePacking = [&](const std::string& claim, double RunSummary::*member, double value) {
     RunSummary run;
     run.label = "v_s=+0.1";
     run.wallVelocity = 0.1;
     run.moveDistance = 2;
-    run.heightChangePercent = percent;
+    run.*member = value;
     r.replicas = 1;
     r.speeds = {summarizeSpeed({run})};
     for (const PaperRow& p : compareWithPaper(r, 50000, 10).rows)
-      if (p.claim.rfind("pile height after relaxation", 0) == 0) return p.verdict;
+      if (p.claim.rfind(claim, 0) == 0) return p.verdict;
     return std::string();
   };
-  EXPECT_EQ(onePackingHeight(3.4), "agrees");  // |3.4 - 3.7| <= 0.37
-  EXPECT_EQ(onePackingHeight(3.2), "differs");
+  const std::string height = "pile height after relaxation", minAt = "wall distance of the saturation-stress minimum";
+  EXPECT_EQ(onePacking(height, &RunSummary::heightChangePercent, 3.4), "agrees");  // |3.4 - 3.7| <= 0.37
+  EXPECT_EQ(onePacking(height, &RunSummary::heightChangePercent, 3.2), "differs");
+  // One series sample (0.1 d/tau times 1 tau) from 0.3 d, as the paper-geometry run measured
+  // it: the wall distance is a sum of steps, 2e-14 short of 0.2 d.
+  EXPECT_EQ(onePacking(minAt, &RunSummary::minSaturationWallDistance, 0.19999999999997964), "agrees");
+  EXPECT_EQ(onePacking(minAt, &RunSummary::minSaturationWallDistance, 0.15), "differs");
   // Two replicas whose differences disagree in sign cannot tell.
   r.replicas = 2;
   r.speeds = {speed(0.1, {12.0, 11.0}, {0.3, 0.3}), speed(0.01, {11.5, 11.5}, {0.3, 0.3})};

@@ -113,7 +113,8 @@ PaperComparison compareWithPaper(const StudyResult& r, int n, double radius) {
     // The series resolves the distance to one sample: |v_s| times the series interval.
     const double sample = std::fabs(s->wallVelocity) * r.config.value("measure", nlohmann::json::object()).value("series_interval", 1.0);
     const double slack = (std::isfinite(at.sem) ? studentT95(at.count - 1) * at.sem : 0) + sample;
-    row.verdict = std::fabs(at.mean - 0.3) <= slack ? "agrees" : "differs";
+    // The wall distance is a sum of steps times dt: one sample away may be 1e-14 more.
+    row.verdict = std::fabs(at.mean - 0.3) <= slack * (1 + 1e-9) ? "agrees" : "differs";
     row.reason = "|ours - 0.3 d| = " + formatNumber(std::fabs(at.mean - 0.3), 2) + " d against the 95 % interval plus one series sample (" +
                  formatNumber(slack, 2) + " d)";
     c.rows.push_back(row);
