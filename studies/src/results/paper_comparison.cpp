@@ -71,6 +71,12 @@ double pairedFitError(const StudyResult& r, double va, double vb) {
   return k ? std::sqrt(sum / k / k) : kNoValue;
 }
 
+// How far ours may lie from a number the paper gives as "about": the 95 % interval (none from
+// one packing) plus 10 % of the paper's value.
+double aboutSlack(const ReplicaStat& ours, double paper) {
+  return (std::isfinite(ours.sem) ? studentT95(ours.count - 1) * ours.sem : 0) + 0.1 * paper;
+}
+
 const SpeedSummary* fastest(const std::vector<const SpeedSummary*>& s) {
   return s.empty() ? nullptr : *std::max_element(s.begin(), s.end(), [](auto* a, auto* b) {
     return std::fabs(a->wallVelocity) < std::fabs(b->wallVelocity);
@@ -128,10 +134,7 @@ PaperComparison compareWithPaper(const StudyResult& r, int n, double radius) {
       row.verdict = "not comparable";
       row.reason = "the wall moved less than the paper's 1 d";
     } else {
-      // As the minimum stress below: the 95 % interval (none from one packing) plus the
-      // paper's "about", taken as 10 % of its value.
-      const double interval = std::isfinite(h.sem) ? studentT95(h.count - 1) * h.sem : 0;
-      const double slack = interval + 0.1 * 3.7;
+      const double slack = aboutSlack(h, 3.7);
       row.verdict = std::fabs(h.mean - 3.7) <= slack ? "agrees" : "differs";
       row.reason = "|ours - 3.7 %| = " + formatNumber(std::fabs(h.mean - 3.7), 2) + " % against " +
                    (std::isfinite(h.sem) ? "the 95 % interval plus " : "(one packing: no interval) ") +
@@ -174,7 +177,7 @@ PaperComparison compareWithPaper(const StudyResult& r, int n, double radius) {
     row.verdict = paperWidth ? "" : "not comparable";
     if (paperWidth) {
       const ReplicaStat& m = (*s)[&RunSummary::minSaturationStress];
-      const bool near = std::fabs(m.mean - 11) <= (std::isfinite(m.sem) ? studentT95(m.count - 1) * m.sem : 0) + 0.1 * 11;
+      const bool near = std::fabs(m.mean - 11) <= aboutSlack(m, 11);
       row.verdict = near ? "agrees" : "differs";
       row.reason = "within, or not, the 95 % interval plus the paper's 'about' (10 %) of 11 mg/d^2";
     } else {
