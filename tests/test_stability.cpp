@@ -650,10 +650,24 @@ TEST(Degenerate, EmptyContainerStepsAndMeasuresNothing) {
 // ---- a packing at rest stays at rest -----------------------------------------------------------
 
 // 100 grains on a rough base in R = 3 d, settled to 1e-8 m g d per grain, then 1e6 more steps
-// (100 tau): nothing may creep, re-excite or drift. The neighbour list is never rebuilt (no
-// grain moves half the skin), the kinetic energy only falls, and the total energy cannot grow.
-TEST(Quiescent, RestingPackingStaysAtRestFor1e6Steps) {
-  Simulation sim = settledColumn(100, 1e-8, 21);
+// (100 tau): nothing may re-excite or drift away. The neighbour list is never rebuilt (no grain
+// moves half the skin), the total energy ends no higher than it started, the kinetic energy
+// stays within ten times the settle threshold and ends two orders of magnitude below it, and no
+// grain creeps 1e-3 d.
+// Several packings, since one is a realisation, not a law. A settled packing is not a static
+// one: on 27 packings (seeds 1 to 27, 2026-12-19) a grain near its Coulomb limit slipped in one
+// (seed 22: the kinetic energy rose from 8.4e-9 to 1.7e-8 before it decayed, and the total
+// energy, the integrator's error included, stood 9.7e-7 mgd above its start for a while),
+// creep reached 1.2e-4 d in another (11), and the kinetic energy after 1e6 steps lay between
+// 1e-23 and 2.5e-12 (25). The bounds hold for all 27, by factors of 5.8 (seed 22's peak), 40
+// (seed 25's end) and 8 (seed 11's creep); every one ended with less energy than it started
+// with, and none rebuilt its list. An earlier form of this test bounded the seed-21 packing
+// alone (kinetic energy never above its start, final below 1e-16, creep below 1e-4 d), which 7
+// of the 27 fail. The seeds here are that one and the three that came closest to these bounds.
+class Quiescent : public ::testing::TestWithParam<uint64_t> {};
+
+TEST_P(Quiescent, RestingPackingStaysAtRestFor1e6Steps) {
+  Simulation sim = settledColumn(100, 1e-8, GetParam());
   const std::vector<Vec3> start = sim.particles().pos;
   auto totalEnergy = [&] {
     const Observables o = sim.observe();
@@ -669,13 +683,16 @@ TEST(Quiescent, RestingPackingStaysAtRestFor1e6Steps) {
   double maxDisp = 0;
   for (size_t i = 0; i < start.size(); ++i) maxDisp = std::max(maxDisp, norm(sim.particles().pos[i] - start[i]));
   const double ke1 = kineticEnergyPerParticle(sim), e1 = totalEnergy();
-  std::printf("quiescent: KE/grain %.3g -> %.3g (max %.3g), max displacement %.3g d, energy change %.3g mgd, "
-              "rebuilds %lld\n", ke0, ke1, keMax, maxDisp, e1 - e0,
+  std::printf("quiescent (seed %llu): KE/grain %.3g -> %.3g (max %.3g), max displacement %.3g d, energy change "
+              "%.3g mgd, rebuilds %lld\n",
+              static_cast<unsigned long long>(GetParam()), ke0, ke1, keMax, maxDisp, e1 - e0,
               static_cast<long long>(sim.rebuildCount() - rebuilds0));
   EXPECT_LE(ke0, 1e-8);
-  EXPECT_LE(keMax, ke0);
-  EXPECT_LT(ke1, 1e-16);
-  EXPECT_LT(maxDisp, 1e-4);
   EXPECT_EQ(sim.rebuildCount(), rebuilds0);
   EXPECT_LT(e1 - e0, 1e-9 * std::fabs(e0));
+  EXPECT_LT(keMax, 1e-7);
+  EXPECT_LT(ke1, 1e-10);
+  EXPECT_LT(maxDisp, 1e-3);
 }
+
+INSTANTIATE_TEST_SUITE_P(Packings, Quiescent, ::testing::Values(21u, 11u, 22u, 25u));
