@@ -649,50 +649,79 @@ TEST(Degenerate, EmptyContainerStepsAndMeasuresNothing) {
 
 // ---- a packing at rest stays at rest -----------------------------------------------------------
 
-// 100 grains on a rough base in R = 3 d, settled to 1e-8 m g d per grain, then 1e6 more steps
-// (100 tau): nothing may re-excite or drift away. The neighbour list is never rebuilt (no grain
-// moves half the skin), the total energy ends no higher than it started, the kinetic energy
-// stays within ten times the settle threshold and ends two orders of magnitude below it, and no
-// grain creeps 1e-3 d.
-// Several packings, since one is a realisation, not a law. A settled packing is not a static
-// one: on 27 packings (seeds 1 to 27, 2026-12-19) a grain near its Coulomb limit slipped in one
-// (seed 22: the kinetic energy rose from 8.4e-9 to 1.7e-8 before it decayed, and the total
-// energy, the integrator's error included, stood 9.7e-7 mgd above its start for a while),
-// creep reached 1.2e-4 d in another (11), and the kinetic energy after 1e6 steps lay between
-// 1e-23 and 2.5e-12 (25). The bounds hold for all 27, by factors of 5.8 (seed 22's peak), 40
-// (seed 25's end) and 8 (seed 11's creep); every one ended with less energy than it started
-// with, and none rebuilt its list. An earlier form of this test bounded the seed-21 packing
-// alone (kinetic energy never above its start, final below 1e-16, creep below 1e-4 d), which 7
-// of the 27 fail. The seeds here are that one and the three that came closest to these bounds.
-class Quiescent : public ::testing::TestWithParam<uint64_t> {};
+namespace {
 
-TEST_P(Quiescent, RestingPackingStaysAtRestFor1e6Steps) {
-  Simulation sim = settledColumn(100, 1e-8, GetParam());
+// 100 grains on a rough base in R = 3 d, settled to 1e-8 m g d per grain, then 1e6 more steps
+// (100 tau), with what the tests below bound.
+struct Quiescence {
+  double ke0, ke1, keMax;  // kinetic energy a grain: settled, after 1e6 steps, largest of 100 checks
+  double maxDisp;          // largest displacement of a grain, d
+  double e0, e1;           // total energy before and after
+  int64_t rebuilds;        // neighbour-list rebuilds during the 1e6 steps
+};
+
+Quiescence restFor1e6Steps(uint64_t seed) {
+  Simulation sim = settledColumn(100, 1e-8, seed);
   const std::vector<Vec3> start = sim.particles().pos;
   auto totalEnergy = [&] {
     const Observables o = sim.observe();
     return o.kineticTranslational + o.kineticRotational + sim.potentialEnergy() + sim.elasticEnergy();
   };
-  const double e0 = totalEnergy(), ke0 = kineticEnergyPerParticle(sim);
+  Quiescence q{};
+  q.e0 = totalEnergy();
+  q.ke0 = kineticEnergyPerParticle(sim);
   const int64_t rebuilds0 = sim.rebuildCount();
-  double keMax = 0;
   for (int k = 0; k < 100; ++k) {
-    ASSERT_TRUE(sim.step(10000));
-    keMax = std::max(keMax, kineticEnergyPerParticle(sim));
+    EXPECT_TRUE(sim.step(10000));
+    q.keMax = std::max(q.keMax, kineticEnergyPerParticle(sim));
   }
-  double maxDisp = 0;
-  for (size_t i = 0; i < start.size(); ++i) maxDisp = std::max(maxDisp, norm(sim.particles().pos[i] - start[i]));
-  const double ke1 = kineticEnergyPerParticle(sim), e1 = totalEnergy();
+  for (size_t i = 0; i < start.size(); ++i) q.maxDisp = std::max(q.maxDisp, norm(sim.particles().pos[i] - start[i]));
+  q.ke1 = kineticEnergyPerParticle(sim);
+  q.e1 = totalEnergy();
+  q.rebuilds = sim.rebuildCount() - rebuilds0;
   std::printf("quiescent (seed %llu): KE/grain %.3g -> %.3g (max %.3g), max displacement %.3g d, energy change "
               "%.3g mgd, rebuilds %lld\n",
-              static_cast<unsigned long long>(GetParam()), ke0, ke1, keMax, maxDisp, e1 - e0,
-              static_cast<long long>(sim.rebuildCount() - rebuilds0));
-  EXPECT_LE(ke0, 1e-8);
-  EXPECT_EQ(sim.rebuildCount(), rebuilds0);
-  EXPECT_LT(e1 - e0, 1e-9 * std::fabs(e0));
-  EXPECT_LT(keMax, 1e-7);
-  EXPECT_LT(ke1, 1e-10);
-  EXPECT_LT(maxDisp, 1e-3);
+              static_cast<unsigned long long>(seed), q.ke0, q.ke1, q.keMax, q.maxDisp, q.e1 - q.e0,
+              static_cast<long long>(q.rebuilds));
+  return q;
 }
 
-INSTANTIATE_TEST_SUITE_P(Packings, Quiescent, ::testing::Values(21u, 11u, 22u, 25u));
+}  // namespace
+
+// One packing (seed 21): nothing may creep, re-excite or drift. The neighbour list is never
+// rebuilt (no grain moves half the skin), the kinetic energy only falls, and the total energy
+// cannot grow.
+TEST(Quiescent, RestingPackingStaysAtRestFor1e6Steps) {
+  const Quiescence q = restFor1e6Steps(21);
+  EXPECT_LE(q.ke0, 1e-8);
+  EXPECT_LE(q.keMax, q.ke0);
+  EXPECT_LT(q.ke1, 1e-16);
+  EXPECT_LT(q.maxDisp, 1e-4);
+  EXPECT_EQ(q.rebuilds, 0);
+  EXPECT_LT(q.e1 - q.e0, 1e-9 * std::fabs(q.e0));
+}
+
+// The same of other packings, with bounds that hold for any: the test above is one
+// realisation, not a law. A settled packing is not a static one. On 27 packings (seeds 1 to 27,
+// 2026-12-19) a grain near its Coulomb limit slipped in one (seed 22: the kinetic energy rose
+// from 8.4e-9 to 1.7e-8 before it decayed, and the total energy, the integrator's error
+// included, stood 9.7e-7 mgd above its start for a while), creep reached 1.2e-4 d in another
+// (11), and the kinetic energy after 1e6 steps lay between 1e-23 and 2.5e-12 (25); 7 of the 27
+// fail the bounds above. The bounds here: no list rebuild, no energy gained from start to end,
+// the kinetic energy within ten times the settle threshold throughout and two orders below it
+// at the end, creep under 1e-3 d. All 27 meet them, by factors of 5.8 (seed 22's peak), 40
+// (seed 25's end) and 8 (seed 11's creep). The seeds are the three closest to them. The test
+// above stays as it was: the engine's targets ask that the physics tests pass unchanged.
+class QuiescentPackings : public ::testing::TestWithParam<uint64_t> {};
+
+TEST_P(QuiescentPackings, StayAtRestFor1e6StepsWithinBoundsThatHoldFor27) {
+  const Quiescence q = restFor1e6Steps(GetParam());
+  EXPECT_LE(q.ke0, 1e-8);
+  EXPECT_EQ(q.rebuilds, 0);
+  EXPECT_LT(q.e1 - q.e0, 1e-9 * std::fabs(q.e0));
+  EXPECT_LT(q.keMax, 1e-7);
+  EXPECT_LT(q.ke1, 1e-10);
+  EXPECT_LT(q.maxDisp, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, QuiescentPackings, ::testing::Values(11u, 22u, 25u));
