@@ -660,19 +660,21 @@ struct Quiescence {
   int64_t rebuilds;        // neighbour-list rebuilds during the 1e6 steps
 };
 
-Quiescence restFor1e6Steps(uint64_t seed) {
+// A void function so that a step that fails stops the run (ASSERT); callers wrap it in
+// ASSERT_NO_FATAL_FAILURE.
+void restFor1e6Steps(uint64_t seed, Quiescence& q) {
   Simulation sim = settledColumn(100, 1e-8, seed);
   const std::vector<Vec3> start = sim.particles().pos;
   auto totalEnergy = [&] {
     const Observables o = sim.observe();
     return o.kineticTranslational + o.kineticRotational + sim.potentialEnergy() + sim.elasticEnergy();
   };
-  Quiescence q{};
+  q = Quiescence{};
   q.e0 = totalEnergy();
   q.ke0 = kineticEnergyPerParticle(sim);
   const int64_t rebuilds0 = sim.rebuildCount();
   for (int k = 0; k < 100; ++k) {
-    EXPECT_TRUE(sim.step(10000));
+    ASSERT_TRUE(sim.step(10000));
     q.keMax = std::max(q.keMax, kineticEnergyPerParticle(sim));
   }
   for (size_t i = 0; i < start.size(); ++i) q.maxDisp = std::max(q.maxDisp, norm(sim.particles().pos[i] - start[i]));
@@ -683,7 +685,6 @@ Quiescence restFor1e6Steps(uint64_t seed) {
               "%.3g mgd, rebuilds %lld\n",
               static_cast<unsigned long long>(seed), q.ke0, q.ke1, q.keMax, q.maxDisp, q.e1 - q.e0,
               static_cast<long long>(q.rebuilds));
-  return q;
 }
 
 }  // namespace
@@ -692,7 +693,8 @@ Quiescence restFor1e6Steps(uint64_t seed) {
 // rebuilt (no grain moves half the skin), the kinetic energy only falls, and the total energy
 // cannot grow.
 TEST(Quiescent, RestingPackingStaysAtRestFor1e6Steps) {
-  const Quiescence q = restFor1e6Steps(21);
+  Quiescence q;
+  ASSERT_NO_FATAL_FAILURE(restFor1e6Steps(21, q));
   EXPECT_LE(q.ke0, 1e-8);
   EXPECT_LE(q.keMax, q.ke0);
   EXPECT_LT(q.ke1, 1e-16);
@@ -715,7 +717,8 @@ TEST(Quiescent, RestingPackingStaysAtRestFor1e6Steps) {
 class QuiescentPackings : public ::testing::TestWithParam<uint64_t> {};
 
 TEST_P(QuiescentPackings, StayAtRestFor1e6StepsWithinBoundsThatHoldFor27) {
-  const Quiescence q = restFor1e6Steps(GetParam());
+  Quiescence q;
+  ASSERT_NO_FATAL_FAILURE(restFor1e6Steps(GetParam(), q));
   EXPECT_LE(q.ke0, 1e-8);
   EXPECT_EQ(q.rebuilds, 0);
   EXPECT_LT(q.e1 - q.e0, 1e-9 * std::fabs(q.e0));
