@@ -129,8 +129,8 @@ const PresetRow kPresets[] = {
        t.seed_replica = false;
      }},
     {"paper-geometry",
-     "the paper's N = 50000 in R = 10 d, one replica, its fast walls only: up 0.1 and 0.01 d/tau, down -0.1 and "
-     "-0.01 d/tau, each over 2 d; hours on 2 cores",
+     "the paper's N = 50000 in R = 10 d, one replica, its fast walls only: up 0.1 and 0.01 d/tau over 2 d, down -0.1 "
+     "and -0.01 d/tau over 0.1 d; hours on 2 cores",
      "the quick grid (this preset is the paper's scene for the wall studies)",
      [](StudyConfig& c) {
        c.packing.n = 50000;
@@ -148,9 +148,12 @@ const PresetRow kPresets[] = {
        s.snapshot_distances = {0.3, 1.0, 1.6};
      },
      [](SweepConfig& s) {
+       // The paper's own downward travel (its Fig. 7). Over 2 d the wall presses this tall pile
+       // into the base until, at 0.71 d (measured at -0.1 d/tau), an overlap passes
+       // model.max_overlap: the run stops there, outside what a linear spring describes.
        s.speeds = {-0.1, -0.01};
-       s.move_distance = 2;
-       s.snapshot_distances = {0.01, 0.1, 1.0};
+       s.move_distance = 0.1;
+       s.snapshot_distances = {0.01, 0.03};
      },
      [](TradeoffConfig& t) { t.replicas = 3; }},
 };
