@@ -293,9 +293,9 @@ TEST(ConfigPresets, ValuesOfTheBrief) {
   EXPECT_EQ(gu.packing.settle_threshold, PackingConfig{}.settle_threshold);  // the paper's 1e-8
   EXPECT_EQ(gu.sweep.speeds, (std::vector<double>{0.1, 0.01}));
   EXPECT_EQ(gu.sweep.move_distance, 2);
-  EXPECT_EQ(presetConfig("downward-sweep", "paper-geometry").sweep.speeds, (std::vector<double>{-0.1, -0.01}));
   // Downward over the paper's 0.1 d: over 2 d the overlaps pass model.max_overlap (README).
   const StudyConfig gd = presetConfig("downward-sweep", "paper-geometry");
+  EXPECT_EQ(gd.sweep.speeds, (std::vector<double>{-0.1, -0.01}));
   EXPECT_EQ(gd.sweep.move_distance, 0.1);
 
   const StudyConfig tu = presetConfig("upward-sweep", "tiny");
