@@ -270,6 +270,9 @@ TEST(ConfigPresets, ValuesOfTheBrief) {
   EXPECT_EQ(qd.sweep.speeds, (std::vector<double>{-0.05}));
   EXPECT_EQ(qd.sweep.move_distance, 0.5);
   EXPECT_EQ(qd.sweep.snapshot_distances, (std::vector<double>{0.25}));
+  // Short travels get delta-z bins to match: 20 over the travel (up keeps the default).
+  EXPECT_EQ(qd.measure.dz_bin, 0.025);
+  EXPECT_EQ(qu.measure.dz_bin, MeasureConfig{}.dz_bin);
 
   const StudyConfig pu = presetConfig("upward-sweep", "paper");
   EXPECT_EQ(pu.packing.n, 50000);
@@ -297,6 +300,8 @@ TEST(ConfigPresets, ValuesOfTheBrief) {
   const StudyConfig gd = presetConfig("downward-sweep", "paper-geometry");
   EXPECT_EQ(gd.sweep.speeds, (std::vector<double>{-0.1, -0.01}));
   EXPECT_EQ(gd.sweep.move_distance, 0.1);
+  EXPECT_EQ(gd.measure.dz_bin, 0.005);
+  EXPECT_EQ(gu.measure.dz_bin, MeasureConfig{}.dz_bin);
 
   const StudyConfig tu = presetConfig("upward-sweep", "tiny");
   EXPECT_EQ(tu.packing.n, 400);

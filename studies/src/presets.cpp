@@ -12,14 +12,15 @@ namespace silodem::studies {
 namespace {
 
 // A preset sets the shared part (packing, measurement, relaxation) and, per wall direction,
-// the sweep. Fields a preset leaves alone keep the StudyConfig defaults.
+// the sweep (and what its travel asks of the measurement). Fields a preset leaves alone keep
+// the StudyConfig defaults.
 struct PresetRow {
   const char* name;
   const char* description;          // of the pour and the sweeps
   const char* tradeoffDescription;  // of the tradeoff grid
   void (*common)(StudyConfig&);
-  void (*upward)(SweepConfig&);
-  void (*downward)(SweepConfig&);
+  void (*upward)(StudyConfig&);
+  void (*downward)(StudyConfig&);
   void (*tradeoff)(TradeoffConfig&);
 };
 
@@ -38,12 +39,14 @@ const PresetRow kPresets[] = {
        // packings is 5 to 10 %); the tradeoff has replicas of its own (tradeoff.replicas).
        if (c.study != "tradeoff") c.packing.replicas = 2;
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        s.speeds = {0.1, 0.05};
        s.move_distance = 2;
        s.snapshot_distances = {0.3, 1.0, 1.6};
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        // Moving down, the wall's friction drags wall grains into the wedges between the wall
        // and the immobile base, where forces can grow without bound (a self-locking wedge:
        // the paper's growth of the base stress). In this narrow silo one such wedge passed
@@ -51,6 +54,8 @@ const PresetRow kPresets[] = {
        s.speeds = {-0.05};
        s.move_distance = 0.5;
        s.snapshot_distances = {0.25};
+       // The default 0.25 d bins would draw 0.5 d of travel in two or three bars.
+       c.measure.dz_bin = 0.025;
      },
      [](TradeoffConfig& t) {
        // The TradeoffConfig defaults are the quick grid; three replicas a setting give each
@@ -66,12 +71,14 @@ const PresetRow kPresets[] = {
        c.packing.settle_max_time = 1000;
        c.sweep.relax_max_time = 200;
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        s.speeds = {0.1, 0.01, 1e-3, 1e-4, 1e-5};
        s.move_time = 1000;
        s.snapshot_distances = {0.3, 1, 1.6, 7};
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        s.speeds = {-0.1, -1e-2, -1e-3, -1e-4, -1e-5};
        s.move_time = 1000;
        s.snapshot_distances = {0.1, 1, 10};
@@ -101,12 +108,14 @@ const PresetRow kPresets[] = {
        c.measure.fit_base_exclude = 2;
        c.measure.series_interval = 0.5;
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        s.speeds = {0.1};
        s.move_distance = 0.5;
        s.snapshot_distances = {0.25};
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        s.speeds = {-0.1};
        s.move_distance = 0.5;
        s.snapshot_distances = {0.25};
@@ -142,18 +151,22 @@ const PresetRow kPresets[] = {
        c.sweep.relax_threshold = 1e-7;
        c.sweep.relax_max_time = 30;
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        s.speeds = {0.1, 0.01};
        s.move_distance = 2;
        s.snapshot_distances = {0.3, 1.0, 1.6};
      },
-     [](SweepConfig& s) {
+     [](StudyConfig& c) {
+       SweepConfig& s = c.sweep;
        // The paper's own downward travel (its Fig. 7). Over 2 d the wall presses this tall pile
        // into the base until, at 0.71 d (measured at -0.1 d/tau), an overlap passes
        // model.max_overlap: the run stops there, outside what a linear spring describes.
        s.speeds = {-0.1, -0.01};
        s.move_distance = 0.1;
        s.snapshot_distances = {0.01, 0.03};
+       // 20 bins over the travel: the default 0.25 d bins put every grain in one.
+       c.measure.dz_bin = 0.005;
      },
      [](TradeoffConfig& t) { t.replicas = 3; }},
 };
@@ -218,8 +231,8 @@ StudyConfig presetConfig(const std::string& study, const std::string& preset) {
   c.preset = preset;
   p->common(c);
   // A pour moves no wall: its sweep keeps the (empty) defaults.
-  if (s->direction == Direction::Up) p->upward(c.sweep);
-  if (s->direction == Direction::Down) p->downward(c.sweep);
+  if (s->direction == Direction::Up) p->upward(c);
+  if (s->direction == Direction::Down) p->downward(c);
   if (s->direction == Direction::Grid) p->tradeoff(c.tradeoff);
   return c;
 }
