@@ -23,13 +23,6 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
-# Version string for provenance: the git commit if there is one.
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SILODEM_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SILODEM_GIT)
-  set(SILODEM_GIT "unknown")
-endif()
-
 add_subdirectory(engine)
 add_subdirectory(studies)
 if(SILODEM_RENDER)

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "bench.h"
+#include "git_commit.h"
 #include "index_keeper.h"
 #include "output_checks.h"
 #include "progress_printer.h"
@@ -38,7 +39,7 @@ namespace {
 volatile std::sig_atomic_t gStopSignal = 0;
 
 studies::Provenance provenance() {
-  return {SILODEM_VERSION, SILODEM_GIT, SILODEM_BUILD_TYPE};
+  return {SILODEM_VERSION, kGitCommit, SILODEM_BUILD_TYPE};
 }
 
 // Runs one study session (fresh or resumed) and turns its outcome into an exit code.

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "git_commit.h"
 #include "index_keeper.h"
 #include "output_checks.h"
 #include "progress_printer.h"
@@ -44,7 +45,7 @@ int exportLammpsCommand(const ExportOptions& o) {
   studies::LammpsExportOptions eo;
   eo.preload = o.preload;
   eo.silodemVersion = SILODEM_VERSION;
-  eo.silodemCommit = SILODEM_GIT;
+  eo.silodemCommit = kGitCommit;
   if (o.lammpsPour) {
     try {
       fs::create_directories(o.outDir);
@@ -94,7 +95,7 @@ int importLammpsCommand(const ImportOptions& o) {
   const std::string out = o.outGiven ? o.outDir : freshOutDir("lammps-import");
   try {
     checkRunOutput(out);
-    studies::importLammps(o.exportDir, out, {SILODEM_VERSION, SILODEM_GIT, SILODEM_BUILD_TYPE});
+    studies::importLammps(o.exportDir, out, {SILODEM_VERSION, kGitCommit, SILODEM_BUILD_TYPE});
   } catch (const studies::LammpsImportError& e) {
     std::fprintf(stderr, "silodem: import lammps: %s\n", e.what());
     return kExitBadInput;

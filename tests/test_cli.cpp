@@ -517,6 +517,28 @@ TEST(CliResume, ReplicasResumeToTheSameResult) {
   if (!HasFailure()) fs::remove_all(root);
 }
 
+// A second study on the packing the first one poured takes it from the cache: its cost is
+// its own wall runs, not the pour another study paid for (else its rate would count steps it
+// never made), and the pour's record stays in packings[].pour.
+TEST(CliCachedPacking, ARunOnACachedPackingCountsOnlyItsOwnParticleSteps) {
+  const fs::path root = tempDir("cached-packing");
+  for (const char* name : {"first", "second"}) {
+    const Outcome o = cli(runArgs(root / name, 1000), root / "log");
+    ASSERT_EQ(o.code, 0) << name << ": " << o.err;
+  }
+  const json a = json::parse(readFile((root / "first" / "result.json").string()));
+  const json b = json::parse(readFile((root / "second" / "result.json").string()));
+  const int64_t pour = a["packings"][0]["pour"]["particle_steps"].get<int64_t>();
+  ASSERT_GT(pour, 0);
+  EXPECT_EQ(b["packings"][0]["pour"], a["packings"][0]["pour"]) << "the cached pour's record";
+  // Runs carry no cost of their own: the second study's is the first's less the pour.
+  const int64_t runs = b["provenance"]["particle_steps"].get<int64_t>();
+  EXPECT_GT(runs, 0);
+  EXPECT_EQ(a["provenance"]["particle_steps"].get<int64_t>(), pour + runs);
+  EXPECT_EQ(b["runs"], a["runs"]) << "the same packing gives the same wall runs";
+  if (!HasFailure()) fs::remove_all(root);
+}
+
 // silodem compare on two finished results that differ in one config field.
 TEST(CliCompare, TwoResultsGiveTheTableTheJsonAndTheFigures) {
   const fs::path root = tempDir("compare");
