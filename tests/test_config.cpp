@@ -301,6 +301,8 @@ TEST(ConfigPresets, ValuesOfTheBrief) {
   EXPECT_EQ(gd.sweep.speeds, (std::vector<double>{-0.1, -0.01}));
   EXPECT_EQ(gd.sweep.move_distance, 0.1);
   EXPECT_EQ(gd.measure.dz_bin, 0.005);
+  EXPECT_EQ(gd.measure.series_interval, 0.1);
+  EXPECT_EQ(gu.measure.series_interval, MeasureConfig{}.series_interval);
   EXPECT_EQ(gu.measure.dz_bin, MeasureConfig{}.dz_bin);
 
   const StudyConfig tu = presetConfig("upward-sweep", "tiny");

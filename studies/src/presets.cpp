@@ -167,6 +167,9 @@ const PresetRow kPresets[] = {
        s.snapshot_distances = {0.01, 0.03};
        // 20 bins over the travel: the default 0.25 d bins put every grain in one.
        c.measure.dz_bin = 0.005;
+       // At -0.1 d/tau the travel takes 1 tau: samples every 0.1 tau resolve it (the default
+       // 1 tau drew it as one straight line), and the relaxation is checked as often.
+       c.measure.series_interval = 0.1;
      },
      [](TradeoffConfig& t) { t.replicas = 3; }},
 };
