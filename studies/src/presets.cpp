@@ -62,7 +62,9 @@ const PresetRow kPresets[] = {
        // error an uncertainty of its own (one run of this pile scatters by 5-20 %).
        t.replicas = 3;
      }},
-    {"paper", "the paper's N = 50000 in R = 10 d and its five wall speeds, t_s = 1000 tau",
+    {"paper",
+     "the paper's N = 50000 in R = 10 d and its five wall speeds, t_s = 1000 tau; down at |v_s| >= 1e-3 d/tau, "
+     "that is 1 to 100 d of travel, past the 0.71 d where the paper-geometry pile passed model.max_overlap",
      "the quick grid on N = 6400 in R = 8 d, sizes 3200 to 12800, 4 replicas each; many hours",
      [](StudyConfig& c) {
        c.packing.n = 50000;
