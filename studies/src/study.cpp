@@ -6,7 +6,6 @@
 #include <ctime>
 #include <filesystem>
 #include <memory>
-#include <optional>
 
 
 #include "silodem/studies/folder_lock.h"
@@ -147,11 +146,6 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
   int64_t particleSteps = 0;
   double wallBefore = 0;
   int resumes = 0;
-  // Whether this study pours the current replica's packing, and so counts the pour's
-  // particle-steps (a packing taken from the cache was paid for by another study; its cost
-  // stays in packings[].pour). Decided when a replica's packing stage begins and kept in the
-  // checkpoints, so that a study killed after its pour reached the cache counts it on resume.
-  std::optional<bool> poursPacking;
   PhaseResume phase;
   std::string resumeTag = "start";
   std::unique_ptr<FolderLock> lock;
@@ -182,7 +176,6 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
       particleSteps = st.at("particle_steps").get<int64_t>();
       wallBefore = readExactNumber(st.at("wall_seconds"));
       resumes = st.at("resumes").get<int>() + 1;
-      if (st.contains("pours_packing")) poursPacking = st.at("pours_packing").get<bool>();
       resumeTag = from->header.at("phase").at("tag").get<std::string>();
     } catch (const nlohmann::json::exception& e) {
       throw StateFileError(cpPath + ": not a valid silodem checkpoint: the study progress is incomplete: " + e.what());
@@ -226,7 +219,6 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
                  {"resumes", resumes},
                  {"wall_seconds", exactNumber(wallBefore + sessionSeconds())},
                  {"result", toJson(result)}};
-    if (poursPacking) cp->study["pours_packing"] = *poursPacking;
   };
   if (opt.checkpoints) {
     cp = std::make_unique<Checkpointer>(cpPath, cfg.checkpoint_interval, opt.control.stopRequested);
@@ -259,14 +251,18 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
           opt.control.progress(q);
         };
       std::optional<PourInfo> pourInfo;
-      if (stage == "packing" && !poursPacking) poursPacking = !fs::exists(packingFile(kJson, cache));
+      // Whether this study pours replica k's packing, and so counts the pour's particle-steps
+      // (a packing taken from the cache was paid for by another study; its cost stays in
+      // packings[].pour). A resume from one of the pour's checkpoints continues this study's
+      // own pour, even when the packing reached the cache before the kill.
+      const bool poursPacking = (resumedHere && pourResume) || !fs::exists(packingFile(kJson, cache));
       setStudy();
       const std::string path =
           ensurePacking(kCfg, kJson, cache, control, &pourInfo, cp.get(), resumedHere ? pourResume : nullptr);
       nlohmann::json header;
       const EngineState packing = loadStateFile(path, header);
       if (stage == "packing") {
-        if (pourInfo && *poursPacking) particleSteps += pourInfo->particleSteps;
+        if (pourInfo && poursPacking) particleSteps += pourInfo->particleSteps;
         Simulation sim(sceneFor(kCfg));
         sim.loadState(packing);
         int64_t base = 0;
@@ -278,7 +274,6 @@ nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, co
                                                 s.measured});
         stage = "runs";
         nextRun = 0;
-        poursPacking.reset();
         if (speeds == 0) finishProvenance();
         summarize(result);
         write();
