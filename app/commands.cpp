@@ -252,10 +252,15 @@ int resumeCommand(const ResumeOptions& o) {
   }
   const nlohmann::json app = cp.header["study"].value("app", nlohmann::json::object());
   const bool render = !o.noRender && app.is_object() && app.contains("render") && app["render"] == true;
-  if (!o.quiet)
-    std::fprintf(stderr, "silodem: resuming %s (preset %s) in %s from its checkpoint (phase %s)\n",
-                 rc.config.study.c_str(), rc.config.preset.c_str(), o.dir.c_str(),
-                 cp.header["phase"]["tag"].get<std::string>().c_str());
+  if (!o.quiet) {
+    // Replicas side by side keep a checkpoint a lane; the study's own file is at "start".
+    const nlohmann::json& st = cp.header["study"];
+    const int lanes = st.contains("lanes") && st["lanes"].is_number_integer() ? st["lanes"].get<int>() : 1;
+    const std::string from = lanes > 1 ? "its lanes' checkpoints (" + std::to_string(lanes) + " replicas side by side)"
+                                       : "its checkpoint (phase " + cp.header["phase"]["tag"].get<std::string>() + ")";
+    std::fprintf(stderr, "silodem: resuming %s (preset %s) in %s from %s\n", rc.config.study.c_str(),
+                 rc.config.preset.c_str(), o.dir.c_str(), from.c_str());
+  }
   studies::StudyOptions so;
   so.outDir = o.dir;
   so.control.progressInterval = rc.config.progress_interval;

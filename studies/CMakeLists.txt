@@ -32,6 +32,7 @@ add_library(silodem_studies
   src/pour.cpp
   src/wall_run.cpp
   src/study.cpp
+  src/thread_share.cpp
   src/scene_checks.cpp
   src/tradeoff.cpp
   src/tradeoff_analysis.cpp
@@ -52,5 +53,7 @@ add_library(silodem_studies
   src/lammps_pour.cpp
 )
 target_include_directories(silodem_studies PUBLIC include PRIVATE src)
-target_link_libraries(silodem_studies PUBLIC silodem_results silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)  # replicas side by side (study.cpp)
+target_link_libraries(silodem_studies PUBLIC silodem_results silodem_engine Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE Threads::Threads)
 target_compile_options(silodem_studies PRIVATE -Wall -Wextra)

@@ -18,7 +18,7 @@ silodem_test(test_measurements test_measurements.cpp)
 silodem_test(test_config test_config.cpp test_strict_json.cpp test_config_bounds.cpp)
 target_compile_definitions(test_config PRIVATE SILODEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")  # docs/config.md
 silodem_test(test_stability test_stability.cpp)
-silodem_test(test_study test_study.cpp)
+silodem_test(test_study test_study.cpp test_replica_lanes.cpp)
 silodem_test(test_tradeoff test_tradeoff.cpp)
 # The tiny studies' headline numbers against tests/golden/tiny.json.
 silodem_test(test_golden test_golden.cpp)

@@ -152,8 +152,8 @@ std::string phaseOf(const fs::path& checkpoint) {
   }
 }
 
-// Everything a result holds but the moment and the place it was made, and the cadence of
-// checkpoints (which must not matter).
+// Everything a result holds but the moment and the place it was made, the cadence of
+// checkpoints and how many replicas ran at once (neither may matter).
 json comparable(const fs::path& dir) {
   json r = json::parse(readFile((dir / "result.json").string()));
   const json prov = r["provenance"];
@@ -164,6 +164,7 @@ json comparable(const fs::path& dir) {
     p["pour"].erase("wall_seconds");
   }
   r["config"].erase("checkpoint_interval");
+  r["config"].erase("replicas_at_once");
   return r;
 }
 
@@ -489,7 +490,8 @@ TEST(CliResume, InterruptedRunsEndExactlyAsTheUninterruptedOne) {
 // between its wall runs, each resumed to the same result as the run never stopped.
 TEST(CliResume, ReplicasResumeToTheSameResult) {
   const fs::path root = tempDir("resume-replicas");
-  const std::vector<std::string> two{"packing.replicas=2"};
+  // In a row (side by side is the next test's).
+  const std::vector<std::string> two{"packing.replicas=2", "replicas_at_once=1"};
   const fs::path ref = root / "ref" / "out";
   fs::create_directories(ref.parent_path());
   Outcome o = cli(runArgs(ref, 1000, true, two), root / "ref" / "log");
@@ -511,6 +513,72 @@ TEST(CliResume, ReplicasResumeToTheSameResult) {
     // And once more inside the next phase of the resumed session.
     o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=settle:1"});
     if (o.code == 137) o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
+    EXPECT_EQ(o.code, 0) << o.err;
+    expectSameResult(ref, out);
+  }
+  if (!HasFailure()) fs::remove_all(root);
+}
+
+// Three replicas on two threads run in two lanes side by side, one thread each (lane 1 runs
+// replicas 0 and 2, lane 2 replica 1, then hands its thread to lane 1). The result must be bit
+// for bit that of the three in a row on both threads, snapshots included, also when the run
+// is killed at any checkpoint of either lane, once or twice, and resumed.
+TEST(CliSideBySide, ReplicasSideBySideEndAsInARowThroughCrashesAndResumes) {
+  const fs::path root = tempDir("side-by-side");
+  const std::vector<std::string> inARow{"packing.replicas=3", "threads=2", "replicas_at_once=1"};
+  const std::vector<std::string> sideBySide{"packing.replicas=3", "threads=2"};
+  const fs::path ref = root / "ref" / "out";
+  fs::create_directories(ref.parent_path());
+  Outcome o = cli(runArgs(ref, 1000, true, inARow), root / "ref" / "log");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_FALSE(json::parse(readFile((ref / "result.json").string()))["provenance"].contains("replicas_side_by_side"));
+
+  const fs::path side = root / "side" / "out";
+  fs::create_directories(side.parent_path());
+  o = cli(runArgs(side, 1000, true, sideBySide), root / "side" / "log");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const json r = json::parse(readFile((side / "result.json").string()));
+  EXPECT_EQ(r["provenance"]["replicas_side_by_side"], 2);
+  ASSERT_EQ(r["packings"].size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(r["packings"][k]["replica"], k);
+  expectSameResult(ref, side);
+  EXPECT_EQ(entries(side), (std::vector<std::string>{"result.json", "snapshots"})) << "lane checkpoints left behind";
+
+  // A checkpoint after every chunk; which lane writes the K-th one of a kind depends on the
+  // threads' timing, and the result must not. "between" counts both lanes' (11 in all).
+  for (const char* at : {"start:1", "pour:3", "settle:2", "between:2", "between:5", "move:3", "relax:4",
+                         "between:9"}) {
+    SCOPED_TRACE(at);
+    std::string name = at;
+    name[name.find(':')] = '-';
+    const fs::path out = root / name / "out";
+    fs::create_directories(out.parent_path());
+    o = cli(runArgs(out, 1e-6, true, sideBySide), out.parent_path() / "log",
+            {std::string("SILODEM_TEST_CRASH_AFTER_CHECKPOINT=") + at});
+    ASSERT_EQ(o.code, 137) << "the crash point was not reached: " << o.err;
+    // And once more inside a phase of the resumed session.
+    o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=move:2"});
+    if (o.code == 137) o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
+    EXPECT_EQ(o.code, 0) << o.err;
+    expectSameResult(ref, out);
+    EXPECT_EQ(entries(out), (std::vector<std::string>{"result.json", "snapshots"}));
+  }
+
+  // SIGTERM: both lanes checkpoint and the run exits with 128 + SIGTERM; the resume ends as the
+  // uninterrupted run.
+  {
+    SCOPED_TRACE("SIGTERM");
+    const fs::path out = root / "term" / "out";
+    fs::create_directories(out.parent_path());
+    Process p(runArgs(out, 1000, true, sideBySide), {}, out.parent_path() / "log");
+    while (p.running() && !fs::exists(out / "result.json")) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(p.running()) << "the run ended before it could be stopped";
+    p.signal(SIGTERM);
+    o = p.wait();
+    ASSERT_EQ(o.code, 128 + SIGTERM) << o.err;
+    EXPECT_TRUE(fs::exists(out / "checkpoint-lane1.state"));
+    EXPECT_TRUE(fs::exists(out / "checkpoint-lane2.state"));
+    o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
     EXPECT_EQ(o.code, 0) << o.err;
     expectSameResult(ref, out);
   }
@@ -574,6 +642,25 @@ TEST(CliNumerical, OverlapStopsWithExit3AndKeepsTheLastGoodCheckpoint) {
   EXPECT_NO_THROW(loadCheckpointFile(cp.string()));
   EXPECT_FALSE(fs::exists(out / "result.json"));
   // The kept checkpoint is good: resuming it runs into the same failure, not a file error.
+  o = cli({"resume", out.string(), "--quiet"}, dir / "log");
+  EXPECT_EQ(o.code, 3) << o.err;
+  fs::remove_all(dir);
+}
+
+// Replicas side by side: the lane that fails stops the other (which checkpoints), the study
+// exits 3 with the failing replica's diagnosis, and a resume meets the same failure.
+TEST(CliNumerical, ASideBySideReplicaThatFailsStopsTheStudyWithExit3) {
+  const fs::path dir = tempDir("numerical-side");
+  const fs::path out = dir / "out";
+  Outcome o = cli(runArgs(out, 0.05, true, {"model.max_overlap=0.002", "packing.replicas=2", "threads=2"}),
+                  dir / "log");
+  EXPECT_EQ(o.code, 3) << o.err;
+  for (const char* word : {"numerically wrong", "replica", "step", "particle", "overlap"})
+    EXPECT_NE(o.err.find(word), std::string::npos) << "diagnosis lacks '" << word << "': " << o.err;
+  EXPECT_TRUE(fs::exists(out / kCheckpointFileName));
+  EXPECT_FALSE(fs::exists(out / "result.json"));
+  for (const char* lane : {"checkpoint-lane1.state", "checkpoint-lane2.state"})
+    if (fs::exists(out / lane)) EXPECT_NO_THROW(loadCheckpointFile((out / lane).string())) << lane;
   o = cli({"resume", out.string(), "--quiet"}, dir / "log");
   EXPECT_EQ(o.code, 3) << o.err;
   fs::remove_all(dir);

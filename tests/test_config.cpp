@@ -28,6 +28,7 @@ void expectSame(const StudyConfig& a, const StudyConfig& b) {
   EXPECT_EQ(a.study, b.study);
   EXPECT_EQ(a.preset, b.preset);
   EXPECT_EQ(a.threads, b.threads);
+  EXPECT_EQ(a.replicas_at_once, b.replicas_at_once);
   EXPECT_EQ(a.checkpoint_interval, b.checkpoint_interval);
   EXPECT_EQ(a.progress_interval, b.progress_interval);
   const ContactParams &ka = a.model.contact, &kb = b.model.contact;
@@ -82,6 +83,7 @@ StudyConfig allChanged() {
   c.study = "downward-sweep";
   c.preset = "paper";
   c.threads = 7;
+  c.replicas_at_once = 3;
   c.checkpoint_interval = 33.5;
   c.progress_interval = 0.7;
   ContactParams& k = c.model.contact;
@@ -208,7 +210,7 @@ TEST(ConfigJson, SchemaHasTheStructFieldNames) {
   };
   using V = std::vector<std::string>;
   EXPECT_EQ(keys(j), (V{"checkpoint_interval", "measure", "model", "packing", "preset",
-                        "progress_interval", "study", "sweep", "threads"}));
+                        "progress_interval", "replicas_at_once", "study", "sweep", "threads"}));
   EXPECT_EQ(keys(j["model"]), (V{"d_ref", "dt", "gamma_n", "gamma_t", "kn", "kt", "law",
                                  "max_overlap", "mu", "mu_wall", "skin"}));
   EXPECT_EQ(keys(j["packing"]),

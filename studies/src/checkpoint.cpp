@@ -1,6 +1,7 @@
 #include "silodem/studies/checkpoint.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -37,7 +38,7 @@ double nowSeconds() {
 void crashHook(const std::string& tag) {
   static const char* spec = std::getenv("SILODEM_TEST_CRASH_AFTER_CHECKPOINT");
   if (!spec) return;
-  static int count = 0;
+  static std::atomic<int> count{0};  // replicas side by side checkpoint from several threads
   const std::string s = spec;
   const size_t colon = s.find(':');
   if (colon == std::string::npos || s.substr(0, colon) != tag) return;

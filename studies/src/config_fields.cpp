@@ -43,6 +43,10 @@ const std::vector<ConfigField> kFields = {
      "a preset of the study; a --config file or --set may repeat the command line's, not change it"},
     {"threads", [](StudyConfig& c) -> FieldRef { return &c.threads; }, "", geLe(1, kMaxThreads), kStudyAll,
      "OpenMP threads of the engine"},
+    {"replicas_at_once", [](StudyConfig& c) -> FieldRef { return &c.replicas_at_once; }, "", geLe(1, kMaxReplicas),
+     kStudyPour | kSweeps,
+     "the most replicas run side by side: min(replicas_at_once, packing.replicas, threads) run at once, sharing the "
+     "threads (one replica a core scales better than threads); 1 runs them one after the other"},
     {"checkpoint_interval", [](StudyConfig& c) -> FieldRef { return &c.checkpoint_interval; }, "s", gt(0),
      kStudyPour | kSweeps,
      "wall-clock time between checkpoints (a tradeoff keeps none: it continues from its result.json)"},

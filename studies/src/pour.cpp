@@ -179,6 +179,7 @@ PourResult pourPacking(const StudyConfig& cfg, const RunControl& control, Checkp
   };
   NumericalError err;
   auto advance = [&](int64_t steps, const char* phase) {
+    applyThreads(control, sim);
     if (!sim.step(steps, &err)) numericalFailure(err, phase);
     particleSteps += steps * static_cast<int64_t>(sim.particles().size());
     checkKineticEnergy(sim, energyLimit, phase);

@@ -5,7 +5,13 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <algorithm>
+#include <atomic>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 
 #include "silodem/studies/folder_lock.h"
@@ -16,6 +22,7 @@
 #include "silodem/studies/scene_setup.h"
 #include "silodem/studies/snapshot.h"
 #include "silodem/studies/state_file.h"
+#include "silodem/studies/thread_share.h"
 #include "silodem/studies/tradeoff.h"
 #include "silodem/studies/wall_run.h"
 
@@ -43,6 +50,10 @@ std::string hashHex(const std::string& s) {
 }
 
 }  // namespace
+
+int replicaLanes(const StudyConfig& cfg) {
+  return std::max(1, std::min({cfg.replicas_at_once, cfg.packing.replicas, cfg.threads}));
+}
 
 StudyConfig replicaConfig(const StudyConfig& cfg, int k) {
   StudyConfig c = cfg;
@@ -128,194 +139,428 @@ void removeTempFiles(const std::string& dir) {
   }
 }
 
-// One session of a study: fresh (`from` null) or continuing a checkpoint.
-nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt,
-                       const CheckpointData* from) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::string cache = opt.packingCache.empty() ? opt.outDir : opt.packingCache;
-  const int replicas = cfg.packing.replicas;
-  const size_t speeds = cfg.study == "pour" ? 0 : cfg.sweep.speeds.size();  // wall runs per replica
-  const std::string cpPath = checkpointPath(opt.outDir);
-
-  // The study's position: replica by replica, stage "packing" until that replica's packing is
-  // in the result, then "runs" with the index of its next wall run.
-  StudyResult result;
+// Where one lane is: it runs the replicas lane, lane + lanes, lane + 2 lanes, ... in order, each
+// its packing stage ("packing" until the packing is in `part`) and then its wall runs ("runs",
+// with the next run's index); "done" when it has no replica left. With one lane, `part` is the
+// whole result and the lane's checkpoint is the study's.
+struct Lane {
+  int index = 0;
   int replica = 0;
   std::string stage = "packing";
   size_t nextRun = 0;
   int64_t particleSteps = 0;
-  double wallBefore = 0;
-  int resumes = 0;
-  PhaseResume phase;
+  double wallSeconds = 0;  // the study's wall seconds when the lane's checkpoint was written
+  StudyResult part;
   std::string resumeTag = "start";
-  std::unique_ptr<FolderLock> lock;
-  if (!from) {
-    // A damaged cached packing is bad input: refuse it before anything is written.
-    for (int k = 0; k < replicas; ++k) {
-      const nlohmann::json kJson = toJson(replicaConfig(cfg, k));
-      checkPackingFile(packingFile(kJson, cache), kJson);
+  PhaseResume phase;
+  std::unique_ptr<Checkpointer> cp;
+};
+
+std::string laneCheckpointPath(const std::string& outDir, int lane) {
+  return outDir + "/checkpoint-lane" + std::to_string(lane + 1) + ".state";
+}
+
+// One session of a study: fresh (`from` null) or continuing a checkpoint. Its replicas run in
+// replicaLanes(cfg) lanes side by side, each lane in a thread of its own when there are several.
+class StudySession {
+ public:
+  StudySession(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt)
+      : cfg_(cfg), cfgJson_(cfgJson), opt_(opt),
+        cache_(opt.packingCache.empty() ? opt.outDir : opt.packingCache), replicas_(cfg.packing.replicas),
+        speeds_(cfg.study == "pour" ? 0 : cfg.sweep.speeds.size()), lanes_(replicaLanes(cfg)),
+        cpPath_(checkpointPath(opt.outDir)), share_(cfg.threads, lanes_), lane_(lanes_) {
+    for (int l = 0; l < lanes_; ++l) {
+      lane_[l].index = lane_[l].replica = l;
     }
-    fs::create_directories(opt.outDir + "/snapshots");
-    lock = std::make_unique<FolderLock>(opt.outDir);
-    result.study = cfg.study;
-    result.preset = cfg.preset;
-    result.config = cfgJson;
-    result.provenance.version = opt.provenance.version;
-    result.provenance.commit = opt.provenance.commit;
-    result.provenance.buildType = opt.provenance.buildType;
-    result.provenance.threads = cfg.threads;
-    result.provenance.startTime = isoNow();
-    result.replicas = replicas;
-  } else {
-    try {
-      const nlohmann::json& st = from->header.at("study");
-      result = studyResultFromJson(st.at("result"));
-      stage = st.at("stage").get<std::string>();
-      replica = st.at("replica").get<int>();
-      nextRun = st.at("next_run").get<size_t>();
-      particleSteps = st.at("particle_steps").get<int64_t>();
-      wallBefore = readExactNumber(st.at("wall_seconds"));
-      resumes = st.at("resumes").get<int>() + 1;
-      resumeTag = from->header.at("phase").at("tag").get<std::string>();
-    } catch (const nlohmann::json::exception& e) {
-      throw StateFileError(cpPath + ": not a valid silodem checkpoint: the study progress is incomplete: " + e.what());
-    } catch (const ResultFormatError& e) {
-      throw StateFileError(cpPath + ": not a valid silodem checkpoint: its result: " + e.what());
-    }
-    if ((stage != "packing" && stage != "runs") || result.config != cfgJson || nextRun > speeds || replica < 0 ||
-        replica >= replicas || result.replicas != replicas ||
-        result.packings.size() != static_cast<size_t>(replica + (stage == "runs")) ||
-        result.runs.size() != replica * speeds + nextRun)
-      throw StateFileError(cpPath + ": not a valid silodem checkpoint: its study progress does not match its config");
-    phase = {cpPath, from->header["phase"], from->state, from->kept};
-    lock = std::make_unique<FolderLock>(opt.outDir);
-    removeTempFiles(opt.outDir);
-    fs::create_directories(opt.outDir + "/snapshots");
   }
-  ProvenanceResult& prov = result.provenance;
-  auto sessionSeconds = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  };
-  auto finishProvenance = [&] {
-    const double s = wallBefore + sessionSeconds();
+
+  nlohmann::json execute(const CheckpointData* from) {
+    std::unique_ptr<FolderLock> lock;
+    if (!from) {
+      // A damaged cached packing is bad input: refuse it before anything is written.
+      for (int k = 0; k < replicas_; ++k) {
+        const nlohmann::json kJson = toJson(replicaConfig(cfg_, k));
+        checkPackingFile(packingFile(kJson, cache_), kJson);
+      }
+      fs::create_directories(opt_.outDir + "/snapshots");
+      lock = std::make_unique<FolderLock>(opt_.outDir);
+      base_.study = cfg_.study;
+      base_.preset = cfg_.preset;
+      base_.config = cfgJson_;
+      base_.provenance.version = opt_.provenance.version;
+      base_.provenance.commit = opt_.provenance.commit;
+      base_.provenance.buildType = opt_.provenance.buildType;
+      base_.provenance.threads = cfg_.threads;
+      base_.provenance.replicasSideBySide = lanes_;
+      base_.provenance.startTime = isoNow();
+      base_.replicas = replicas_;
+      for (Lane& l : lane_) l.part = base_;
+    } else {
+      readStudy(*from);
+      lock = std::make_unique<FolderLock>(opt_.outDir);
+      removeTempFiles(opt_.outDir);
+      fs::create_directories(opt_.outDir + "/snapshots");
+    }
+    if (opt_.checkpoints) {
+      for (Lane& l : lane_) {
+        l.cp = std::make_unique<Checkpointer>(lanes_ == 1 ? cpPath_ : laneCheckpointPath(opt_.outDir, l.index),
+                                              cfg_.checkpoint_interval, [this] { return stopRequested(); });
+        l.cp->beforeWrite = [this](nlohmann::json& st) { st["wall_seconds"] = exactNumber(studySeconds()); };
+      }
+      if (lanes_ == 1) {
+        if (!from) {
+          setStudy(lane_[0]);
+          lane_[0].cp->write({{"tag", "start"}});
+        }
+      } else {
+        // The study's own file, written at every session's start: what the lanes' files do not
+        // hold (the config, where the packings are, the sessions so far). `resume` reads it first.
+        Checkpointer top(cpPath_, cfg_.checkpoint_interval, {});
+        top.study = {{"config", cfgJson_},   {"packing_cache", fs::absolute(cache_).string()},
+                     {"app", opt_.appData},  {"lanes", lanes_},
+                     {"resumes", resumes_},  {"wall_seconds", exactNumber(wallBefore_)},
+                     {"result", toJson(base_)}};
+        top.write({{"tag", "start"}});
+      }
+    }
+
+    if (lanes_ == 1) {
+      runLane(lane_[0]);
+    } else {
+      std::vector<std::exception_ptr> ended(lanes_);
+      std::vector<std::thread> threads;
+      for (Lane& l : lane_)
+        threads.emplace_back([this, &l, &ended] {
+          try {
+            runLane(l);
+          } catch (...) {
+            ended[l.index] = std::current_exception();
+            // The other lanes checkpoint and stop at their next chunk.
+            if (!failed_.exchange(true)) firstFailed_ = l.index;
+          }
+          share_.finished(l.index);
+        });
+      for (std::thread& t : threads) t.join();
+      rethrowLaneEnds(ended);
+    }
+
+    StudyResult result = lanes_ == 1 ? std::move(lane_[0].part) : merged();
+    result.complete = true;
+    finishProvenance(result);
+    summarize(result);
+    writeResult(result);
+    std::error_code ec;
+    // The study's file first: without it nothing resumes, and a lane file left by a kill here
+    // is only an orphan in a finished folder.
+    fs::remove(cpPath_, ec);
+    if (lanes_ > 1)
+      for (int l = 0; l < lanes_; ++l) fs::remove(laneCheckpointPath(opt_.outDir, l), ec);
+    return toJson(result);
+  }
+
+ private:
+  bool stopRequested() const {
+    return failed_.load() || (opt_.control.stopRequested && opt_.control.stopRequested());
+  }
+  double studySeconds() const {
+    return wallBefore_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+  }
+  int64_t particleSteps() const {
+    int64_t n = 0;
+    for (const Lane& l : lane_) n += l.particleSteps;
+    return n;
+  }
+  // The replicas lane l runs.
+  int laneReplicas(int l) const { return l < replicas_ ? (replicas_ - 1 - l) / lanes_ + 1 : 0; }
+
+  void finishProvenance(StudyResult& r) const {
+    ProvenanceResult& prov = r.provenance;
+    const double s = studySeconds();
     prov.endTime = isoNow();
     prov.wallSeconds = s;
-    prov.particleSteps = particleSteps;
-    prov.particleStepsPerSecond = s > 0 ? particleSteps / s : 0.0;
-    prov.resumes = resumes;
-  };
-  auto write = [&] { writeFileAtomic(opt.outDir + "/result.json", toJson(result).dump(1) + "\n"); };
+    prov.particleSteps = particleSteps();
+    prov.particleStepsPerSecond = s > 0 ? prov.particleSteps / s : 0.0;
+    prov.resumes = resumes_;
+  }
+  void writeResult(const StudyResult& r) const {
+    writeFileAtomic(opt_.outDir + "/result.json", toJson(r).dump(1) + "\n");
+  }
 
-  std::unique_ptr<Checkpointer> cp;
-  auto setStudy = [&] {
-    if (!cp) return;
-    cp->study = {{"config", cfgJson},
-                 {"packing_cache", fs::absolute(cache).string()},
-                 {"app", opt.appData},
-                 {"replica", replica},
-                 {"stage", stage},
-                 {"next_run", nextRun},
-                 {"particle_steps", particleSteps},
-                 {"resumes", resumes},
-                 {"wall_seconds", exactNumber(wallBefore + sessionSeconds())},
-                 {"result", toJson(result)}};
-  };
-  if (opt.checkpoints) {
-    cp = std::make_unique<Checkpointer>(cpPath, cfg.checkpoint_interval, opt.control.stopRequested);
-    cp->beforeWrite = [&](nlohmann::json& st) { st["wall_seconds"] = exactNumber(wallBefore + sessionSeconds()); };
-    if (!from) {
-      setStudy();
-      cp->write({{"tag", "start"}});
+  // The lanes' parts as one result, replica by replica (the order of replicas in a row).
+  StudyResult merged() const {
+    StudyResult r = base_;
+    for (int k = 0; k < replicas_; ++k) {
+      const StudyResult& p = lane_[k % lanes_].part;
+      for (const PackingResult& pk : p.packings)
+        if (pk.replica == k) r.packings.push_back(pk);
+      for (size_t i = 0; i < p.runs.size(); ++i)
+        if (p.runReplica[i] == k) {
+          r.runs.push_back(p.runs[i]);
+          r.runReplica.push_back(k);
+          r.summaries.push_back(p.summaries[i]);
+        }
+    }
+    return r;
+  }
+
+  // After a lane's packing or wall run: result.json with all that is done. With one lane the
+  // result lives in the lane (its checkpoint holds it whole, provenance included).
+  void publish(Lane& lane) {
+    std::lock_guard<std::mutex> g(resultMutex_);
+    if (lanes_ == 1) {
+      if (!lane.part.runs.empty() || speeds_ == 0) finishProvenance(lane.part);
+      summarize(lane.part);
+      writeResult(lane.part);
+      return;
+    }
+    StudyResult r = merged();
+    if (!r.runs.empty() || speeds_ == 0) finishProvenance(r);
+    summarize(r);
+    writeResult(r);
+  }
+
+  void setStudy(Lane& lane) {
+    if (!lane.cp) return;
+    nlohmann::json st = {{"config", cfgJson_},
+                         {"replica", lane.replica},
+                         {"stage", lane.stage},
+                         {"next_run", lane.nextRun},
+                         {"particle_steps", lane.particleSteps},
+                         {"wall_seconds", exactNumber(studySeconds())}};
+    if (lanes_ == 1) {
+      st["packing_cache"] = fs::absolute(cache_).string();
+      st["app"] = opt_.appData;
+      st["resumes"] = resumes_;
+    } else {
+      st["lane"] = lane.index;
+      st["lanes"] = lanes_;
+    }
+    {
+      std::lock_guard<std::mutex> g(resultMutex_);
+      st["result"] = toJson(lane.part);
+    }
+    lane.cp->study = std::move(st);
+  }
+
+  void readStudy(const CheckpointData& from) {
+    const nlohmann::json& st = from.header.at("study");
+    int lanes = 1;
+    try {
+      if (st.contains("lanes")) lanes = st.at("lanes").get<int>();
+      resumes_ = st.at("resumes").get<int>() + 1;
+      wallBefore_ = readExactNumber(st.at("wall_seconds"));
+    } catch (const nlohmann::json::exception& e) {
+      throw StateFileError(cpPath_ + ": not a valid silodem checkpoint: the study progress is incomplete: " + e.what());
+    }
+    if (lanes != lanes_)
+      throw StateFileError(cpPath_ + ": not a valid silodem checkpoint: it ran " + std::to_string(lanes) +
+                           " replicas side by side, its config says " + std::to_string(lanes_));
+    if (lanes_ == 1) {
+      readLane(from, cpPath_, lane_[0]);
+      base_ = lane_[0].part;
+      return;
+    }
+    try {
+      base_ = studyResultFromJson(st.at("result"));
+    } catch (const nlohmann::json::exception& e) {
+      throw StateFileError(cpPath_ + ": not a valid silodem checkpoint: the study progress is incomplete: " + e.what());
+    } catch (const ResultFormatError& e) {
+      throw StateFileError(cpPath_ + ": not a valid silodem checkpoint: its result: " + e.what());
+    }
+    if (base_.config != cfgJson_ || base_.replicas != replicas_ || !base_.packings.empty() || !base_.runs.empty())
+      throw StateFileError(cpPath_ + ": not a valid silodem checkpoint: its study progress does not match its config");
+    for (Lane& l : lane_) {
+      const std::string path = laneCheckpointPath(opt_.outDir, l.index);
+      l.part = base_;
+      // A lane killed before its first checkpoint starts again from its first replica.
+      if (!fs::exists(path)) continue;
+      readLane(loadCheckpointFile(path), path, l);
+      wallBefore_ = std::max(wallBefore_, l.wallSeconds);
     }
   }
-  if (resumeTag != "start" && resumeTag != "between" && resumeTag != "pour" && resumeTag != "settle" &&
-      resumeTag != "move" && resumeTag != "relax")
-    throw StateFileError(cpPath + ": not a valid silodem checkpoint: unknown phase \"" + resumeTag + "\"");
-  const PhaseResume* pourResume = (from && (resumeTag == "pour" || resumeTag == "settle")) ? &phase : nullptr;
-  const PhaseResume* runResume = (from && (resumeTag == "move" || resumeTag == "relax")) ? &phase : nullptr;
-  auto runTag = [&](int k, size_t j) { return replicaPrefix(k) + "run" + std::to_string(j); };
-  if (runResume && (stage != "runs" || !phase.phase.contains("run") || phase.phase["run"] != runTag(replica, nextRun)))
-    throw StateFileError(cpPath + ": not a valid silodem checkpoint: its wall run does not match its study progress");
 
-  try {
-    for (int k = replica; k < replicas; ++k) {
-      const StudyConfig kCfg = replicaConfig(cfg, k);
-      const nlohmann::json kJson = toJson(kCfg);
-      const bool resumedHere = k == replica;  // the replica a pour/move/relax checkpoint belongs to
-      // Progress lines name the replica when there are several.
-      RunControl control = opt.control;
-      if (replicas > 1 && control.progress)
-        control.progress = [&opt, k, replicas](const Progress& p) {
-          Progress q = p;
-          q.phase = "r" + std::to_string(k + 1) + "/" + std::to_string(replicas) + " " + p.phase;
-          opt.control.progress(q);
-        };
-      std::optional<PourInfo> pourInfo;
-      // Whether this study pours replica k's packing, and so counts the pour's particle-steps
-      // (a packing taken from the cache was paid for by another study; its cost stays in
-      // packings[].pour). A resume from one of the pour's checkpoints continues this study's
-      // own pour, even when the packing reached the cache before the kill.
-      const bool poursPacking = (resumedHere && pourResume) || !fs::exists(packingFile(kJson, cache));
-      setStudy();
-      const std::string path =
-          ensurePacking(kCfg, kJson, cache, control, &pourInfo, cp.get(), resumedHere ? pourResume : nullptr);
-      nlohmann::json header;
-      const EngineState packing = loadStateFile(path, header);
-      if (stage == "packing") {
-        if (pourInfo && poursPacking) particleSteps += pourInfo->particleSteps;
-        Simulation sim(sceneFor(kCfg));
-        sim.loadState(packing);
-        int64_t base = 0;
-        for (uint8_t im : packing.particles.immobile) base += im;
-        const std::string csv = "snapshots/" + replicaPrefix(k) + "packing.csv";
-        const Snapshot s = takeSnapshot(sim, "packing", 0, 0, kCfg, {}, opt.outDir + "/" + csv, csv);
-        result.packings.push_back(PackingResult{k, kCfg.packing.seed, fs::absolute(path).string(),
-                                                static_cast<int64_t>(packing.particles.size()) - base, base, pourInfo,
-                                                s.measured});
-        stage = "runs";
-        nextRun = 0;
-        if (speeds == 0) finishProvenance();
-        summarize(result);
-        write();
-        setStudy();
-        if (cp) cp->write({{"tag", "between"}});
+  void readLane(const CheckpointData& d, const std::string& path, Lane& lane) {
+    const nlohmann::json& st = d.header.at("study");
+    try {
+      lane.part = studyResultFromJson(st.at("result"));
+      lane.stage = st.at("stage").get<std::string>();
+      lane.replica = st.at("replica").get<int>();
+      lane.nextRun = st.at("next_run").get<size_t>();
+      lane.particleSteps = st.at("particle_steps").get<int64_t>();
+      lane.wallSeconds = readExactNumber(st.at("wall_seconds"));
+      lane.resumeTag = d.header.at("phase").at("tag").get<std::string>();
+      if (lanes_ > 1 && (st.at("lane") != lane.index || st.at("lanes") != lanes_ || st.at("config") != cfgJson_))
+        throw StateFileError(path + ": not a valid silodem checkpoint: it is not of lane " +
+                             std::to_string(lane.index + 1) + " of this study");
+    } catch (const nlohmann::json::exception& e) {
+      throw StateFileError(path + ": not a valid silodem checkpoint: the study progress is incomplete: " + e.what());
+    } catch (const ResultFormatError& e) {
+      throw StateFileError(path + ": not a valid silodem checkpoint: its result: " + e.what());
+    }
+    const int step = lane.replica - lane.index;
+    const int done = step >= 0 && step % lanes_ == 0 ? step / lanes_ : -1;  // the lane's replicas before this one
+    const bool finished = lane.stage == "done";
+    bool ok = (lane.stage == "packing" || lane.stage == "runs" || finished) && done >= 0 &&
+              (finished ? done == laneReplicas(lane.index) && lanes_ > 1 && lane.nextRun == 0
+                        : done < laneReplicas(lane.index)) &&
+              lane.nextRun <= speeds_ && lane.part.config == cfgJson_ && lane.part.replicas == replicas_ &&
+              lane.part.packings.size() == static_cast<size_t>(done + (lane.stage == "runs")) &&
+              lane.part.runs.size() == static_cast<size_t>(done) * speeds_ + lane.nextRun;
+    for (size_t i = 0; ok && i < lane.part.runs.size(); ++i)
+      ok = speeds_ > 0 && lane.part.runReplica[i] == lane.index + lanes_ * static_cast<int>(i / speeds_);
+    if (!ok)
+      throw StateFileError(path + ": not a valid silodem checkpoint: its study progress does not match its config");
+    const std::string& tag = lane.resumeTag;
+    if (tag != "start" && tag != "between" && tag != "pour" && tag != "settle" && tag != "move" && tag != "relax")
+      throw StateFileError(path + ": not a valid silodem checkpoint: unknown phase \"" + tag + "\"");
+    lane.phase = {path, d.header["phase"], d.state, d.kept};
+    if ((tag == "move" || tag == "relax") &&
+        (lane.stage != "runs" || !lane.phase.phase.contains("run") ||
+         lane.phase.phase["run"] != runTag(lane.replica, lane.nextRun)))
+      throw StateFileError(path + ": not a valid silodem checkpoint: its wall run does not match its study progress");
+  }
+
+  static std::string runTag(int k, size_t j) { return replicaPrefix(k) + "run" + std::to_string(j); }
+
+  void runLane(Lane& lane) {
+    const bool resumed = lane.resumeTag != "start";
+    const PhaseResume* pourResume = resumed && (lane.resumeTag == "pour" || lane.resumeTag == "settle") ? &lane.phase
+                                                                                                          : nullptr;
+    const PhaseResume* runResume = resumed && (lane.resumeTag == "move" || lane.resumeTag == "relax") ? &lane.phase
+                                                                                                        : nullptr;
+    const int first = lane.replica;
+    try {
+      for (int k = first; k < replicas_; k += lanes_) {
+        StudyConfig kCfg = replicaConfig(cfg_, k);
+        kCfg.threads = share_.of(lane.index);
+        const nlohmann::json kJson = toJson(kCfg);
+        const bool resumedHere = k == first;  // the replica a pour/move/relax checkpoint belongs to
+        // Progress lines name the replica when there are several.
+        RunControl control = opt_.control;
+        if (replicas_ > 1 && control.progress)
+          control.progress = [this, k](const Progress& p) {
+            Progress q = p;
+            q.phase = "r" + std::to_string(k + 1) + "/" + std::to_string(replicas_) + " " + p.phase;
+            std::lock_guard<std::mutex> g(progressMutex_);
+            opt_.control.progress(q);
+          };
+        if (lanes_ > 1) control.threads = [this, &lane] { return share_.of(lane.index); };
+        std::optional<PourInfo> pourInfo;
+        // Whether this study pours replica k's packing, and so counts the pour's particle-steps
+        // (a packing taken from the cache was paid for by another study; its cost stays in
+        // packings[].pour). A resume from one of the pour's checkpoints continues this study's
+        // own pour, even when the packing reached the cache before the kill.
+        const bool poursPacking = (resumedHere && pourResume) || !fs::exists(packingFile(kJson, cache_));
+        setStudy(lane);
+        const std::string path = ensurePacking(kCfg, kJson, cache_, control, &pourInfo, lane.cp.get(),
+                                               resumedHere ? pourResume : nullptr);
+        nlohmann::json header;
+        const EngineState packing = loadStateFile(path, header);
+        if (lane.stage == "packing") {
+          if (pourInfo && poursPacking) lane.particleSteps += pourInfo->particleSteps;
+          Simulation sim(sceneFor(kCfg));
+          sim.loadState(packing);
+          int64_t base = 0;
+          for (uint8_t im : packing.particles.immobile) base += im;
+          const std::string csv = "snapshots/" + replicaPrefix(k) + "packing.csv";
+          const Snapshot s = takeSnapshot(sim, "packing", 0, 0, kCfg, {}, opt_.outDir + "/" + csv, csv);
+          {
+            std::lock_guard<std::mutex> g(resultMutex_);
+            lane.part.packings.push_back(PackingResult{k, kCfg.packing.seed, fs::absolute(path).string(),
+                                                       static_cast<int64_t>(packing.particles.size()) - base, base,
+                                                       pourInfo, s.measured});
+          }
+          lane.stage = "runs";
+          lane.nextRun = 0;
+          publish(lane);
+          setStudy(lane);
+          if (lane.cp) lane.cp->write({{"tag", "between"}});
+        }
+        const size_t resumedRun = lane.nextRun;
+        for (size_t j = lane.nextRun; j < speeds_; ++j) {
+          setStudy(lane);
+          WallRunOutcome r = runWall(kCfg, packing, cfg_.sweep.speeds[j], opt_.outDir, runTag(k, j), control,
+                                     lane.cp.get(), resumedHere && j == resumedRun ? runResume : nullptr);
+          {
+            std::lock_guard<std::mutex> g(resultMutex_);
+            lane.particleSteps += r.particleSteps;
+            lane.part.runs.push_back(std::move(r.run));
+            lane.part.runReplica.push_back(k);
+            lane.part.summaries.push_back(r.summary);
+          }
+          lane.nextRun = j + 1;
+          publish(lane);
+          setStudy(lane);
+          if (lane.cp) lane.cp->write({{"tag", "between"}});
+        }
+        if (k + lanes_ < replicas_) {
+          lane.replica = k + lanes_;
+          lane.stage = "packing";
+          lane.nextRun = 0;
+        }
       }
-      const size_t resumedRun = nextRun;
-      for (size_t j = nextRun; j < speeds; ++j) {
-        setStudy();
-        WallRunOutcome r = runWall(kCfg, packing, cfg.sweep.speeds[j], opt.outDir, runTag(k, j), control, cp.get(),
-                                   resumedHere && j == resumedRun ? runResume : nullptr);
-        particleSteps += r.particleSteps;
-        result.runs.push_back(std::move(r.run));
-        result.runReplica.push_back(k);
-        result.summaries.push_back(r.summary);
-        nextRun = j + 1;
-        finishProvenance();
-        summarize(result);
-        write();
-        setStudy();
-        if (cp) cp->write({{"tag", "between"}});
+      if (lanes_ > 1) {
+        // A lane with no replica left says so, or a resume would run its last one again.
+        lane.replica = lane.index + lanes_ * laneReplicas(lane.index);
+        lane.stage = "done";
+        lane.nextRun = 0;
+        setStudy(lane);
+        if (lane.cp) lane.cp->write({{"tag", "between"}});
       }
-      if (k + 1 < replicas) {
-        replica = k + 1;
-        stage = "packing";
-        nextRun = 0;
+    } catch (const NumericalFailure& e) {
+      std::string kept = "the checkpoint this session resumed from";
+      if (!lane.cp) kept = "no checkpoint (checkpoints are off)";
+      else if (lane.cp->written() > 0) kept = "the last good checkpoint (" + lane.cp->lastDescription() + ")";
+      else if (!resumed) kept = "no checkpoint of this replica's lane yet: a resume starts it again";
+      const std::string who = lanes_ > 1 ? "replica " + std::to_string(lane.replica) + ": " : "";
+      throw NumericalFailure(who + e.what() + "; kept " + kept +
+                             (lane.cp && (lane.cp->written() > 0 || resumed) ? " in " + lane.cp->path() : std::string()));
+    }
+  }
+
+  // After the lanes' threads ended: the first failure, else (every lane stopped) one stop.
+  void rethrowLaneEnds(const std::vector<std::exception_ptr>& ended) const {
+    if (!failed_) return;
+    std::string stops;
+    std::exception_ptr failure = ended[firstFailed_];
+    for (const std::exception_ptr& e : ended) {
+      if (!e) continue;
+      try {
+        std::rethrow_exception(e);
+      } catch (const StopRequested& s) {
+        stops += std::string(stops.empty() ? "" : "; ") + s.what();
+        if (e == failure) failure = nullptr;
+      } catch (...) {
+        if (!failure) failure = e;
       }
     }
-  } catch (const NumericalFailure& e) {
-    std::string kept = "the checkpoint this session resumed from";
-    if (!cp) kept = "no checkpoint (checkpoints are off)";
-    else if (cp->written() > 0) kept = "the last good checkpoint (" + cp->lastDescription() + ")";
-    throw NumericalFailure(std::string(e.what()) + "; kept " + kept + (cp ? " in " + cpPath : std::string()));
+    if (failure) std::rethrow_exception(failure);
+    throw StopRequested(stops);
   }
-  result.complete = true;
-  finishProvenance();
-  write();
-  if (cp) {
-    std::error_code ec;
-    fs::remove(cpPath, ec);
-  }
-  return toJson(result);
+
+  const StudyConfig& cfg_;
+  const nlohmann::json& cfgJson_;
+  const StudyOptions& opt_;
+  const std::string cache_;
+  const int replicas_;
+  const size_t speeds_;  // wall runs per replica
+  const int lanes_;
+  const std::string cpPath_;
+  const std::chrono::steady_clock::time_point wall0_ = std::chrono::steady_clock::now();
+  double wallBefore_ = 0;
+  int resumes_ = 0;
+  StudyResult base_;  // the study's result before any replica: its config and provenance
+  ThreadShare share_;
+  std::vector<Lane> lane_;
+  mutable std::mutex resultMutex_;  // the lanes' parts, as one lane changes and another merges
+  std::mutex progressMutex_;
+  std::atomic<bool> failed_{false};
+  std::atomic<int> firstFailed_{0};
+};
+
+nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt,
+                       const CheckpointData* from) {
+  return StudySession(cfg, cfgJson, opt).execute(from);
 }
 
 }  // namespace

@@ -86,6 +86,7 @@ class WallRun {
   void advance(int64_t steps, const char* phase) {
     if (steps <= 0) return;
     NumericalError err;
+    applyThreads(control_, sim_);
     if (!sim_.step(steps, &err)) throw NumericalFailure(std::string(phase) + " " + name_ + ": " + err.message());
     at_.particleSteps += steps * n_;
     checkKineticEnergy(sim_, energyLimit_, std::string(phase) + " " + name_);

@@ -10,6 +10,8 @@ using nlohmann::json;
 json toJson(const ProvenanceResult& p) {
   json j = {{"version", p.version}, {"commit", p.commit}, {"build_type", p.buildType},
             {"threads", p.threads}, {"start_time", p.startTime}};
+  // Written only where replicas ran side by side: one after the other is what a reader assumes.
+  if (p.replicasSideBySide > 1) j["replicas_side_by_side"] = p.replicasSideBySide;
   if (!p.endTime.empty()) {
     j["end_time"] = p.endTime;
     j["wall_seconds"] = quantity(p.wallSeconds, "s");
@@ -34,6 +36,7 @@ ProvenanceResult provenanceFromJson(const json& j) {
   p.buildType = readMember<std::string>(j, "build_type");
   p.threads = readMember<int>(j, "threads");
   p.startTime = readMember<std::string>(j, "start_time");
+  if (j.contains("replicas_side_by_side")) p.replicasSideBySide = readMember<int>(j, "replicas_side_by_side");
   if (j.contains("end_time")) {
     p.endTime = readMember<std::string>(j, "end_time");
     p.wallSeconds = readQuantity(j, "wall_seconds");

@@ -23,7 +23,18 @@ struct RunControl {
   // Polled between chunks of steps (a SIGINT/SIGTERM handler sets the flag behind it): true
   // makes the run write a checkpoint and throw StopRequested.
   std::function<bool()> stopRequested;
+  // Polled between chunks of steps: the threads the run may use from now on (empty: the
+  // config's). Replicas side by side hand a finished replica's cores to those still running;
+  // any thread count gives the same trajectory bit for bit.
+  std::function<int()> threads;
 };
+
+// Between chunks: gives `sim` the thread count `control.threads` says, if it says another.
+template <class Sim> void applyThreads(const RunControl& control, Sim& sim) {
+  if (!control.threads) return;
+  const int t = control.threads();
+  if (t >= 1 && t != sim.config().threads) sim.setThreads(t);
+}
 
 // A study that cannot reach its goal as configured (e.g. the packing does not settle).
 struct StudyError : std::runtime_error {

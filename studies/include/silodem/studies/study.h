@@ -38,6 +38,12 @@ struct StudyOptions {
 // packing file: thrown before anything is written when the cached packing is the problem).
 nlohmann::json runStudy(const StudyConfig& cfg, const StudyOptions& options);
 
+// How many replicas run side by side: min(replicas_at_once, packing.replicas, threads). Lane l
+// of them runs replicas l, l + lanes, ... on its share of the threads, checkpoints to
+// <outDir>/checkpoint-lane<l+1>.state beside the study's checkpoint.state, and the result is
+// bit for bit that of the replicas in a row.
+int replicaLanes(const StudyConfig& cfg);
+
 // Replica k of a study: its pour is seeded seed + k; everything else is the study's.
 StudyConfig replicaConfig(const StudyConfig& cfg, int k);
 

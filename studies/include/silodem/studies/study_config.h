@@ -101,6 +101,8 @@ struct StudyConfig {
   SweepConfig sweep;
   TradeoffConfig tradeoff;  // only for study "tradeoff" (and only then in its JSON)
   int threads = 2;
+  // The most replicas in flight at once (replicaLanes() in study.h); the default caps nothing.
+  int replicas_at_once = 100;
   double checkpoint_interval = 120;  // s of wall time between checkpoints
   double progress_interval = 2;      // s between progress lines
 };

@@ -34,6 +34,7 @@ struct ProvenanceResult {
   std::string pouredBy = "silodem";  // an import: who poured its packings, "silodem" or "lammps"
   int ranks = 0;
   std::string source;
+  int replicasSideBySide = 1;  // replicas that ran at once, sharing the threads (study.h)
 };
 
 // How the packing was poured (pour.h), as kept in the packing file's header.
