@@ -46,7 +46,7 @@ const std::vector<ConfigField> kFields = {
     {"replicas_at_once", [](StudyConfig& c) -> FieldRef { return &c.replicas_at_once; }, "", geLe(1, kMaxReplicas),
      kStudyPour | kSweeps,
      "the most replicas run side by side: min(replicas_at_once, packing.replicas, threads) run at once, sharing the "
-     "threads (one replica a core scales better than threads); 1 runs them one after the other"},
+     "threads (one replica a core needs no barrier between threads); 1 runs them one after the other"},
     {"checkpoint_interval", [](StudyConfig& c) -> FieldRef { return &c.checkpoint_interval; }, "s", gt(0),
      kStudyPour | kSweeps,
      "wall-clock time between checkpoints (a tradeoff keeps none: it continues from its result.json)"},

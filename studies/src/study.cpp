@@ -457,7 +457,6 @@ class StudySession {
         nlohmann::json header;
         const EngineState packing = loadStateFile(path, header);
         if (lane.stage == "packing") {
-          if (pourInfo && poursPacking) lane.particleSteps += pourInfo->particleSteps;
           Simulation sim(sceneFor(kCfg));
           sim.loadState(packing);
           int64_t base = 0;
@@ -465,7 +464,8 @@ class StudySession {
           const std::string csv = "snapshots/" + replicaPrefix(k) + "packing.csv";
           const Snapshot s = takeSnapshot(sim, "packing", 0, 0, kCfg, {}, opt_.outDir + "/" + csv, csv);
           {
-            std::lock_guard<std::mutex> g(resultMutex_);
+            std::lock_guard<std::mutex> g(resultMutex_);  // publish() of another lane sums and merges
+            if (pourInfo && poursPacking) lane.particleSteps += pourInfo->particleSteps;
             lane.part.packings.push_back(PackingResult{k, kCfg.packing.seed, fs::absolute(path).string(),
                                                        static_cast<int64_t>(packing.particles.size()) - base, base,
                                                        pourInfo, s.measured});

@@ -15,6 +15,11 @@
 //  - A state is written only after it passed the engine's checks (NaN, overlap) and the
 //    kinetic-energy bound below, so the last checkpoint is always a good one.
 //
+// Replicas side by side (study.h, replicaLanes) write one such file a lane, each with its own
+// Checkpointer: <out>/checkpoint-lane<l>.state holds that lane's position and its replicas'
+// results; <out>/checkpoint.state then holds only what the study's lanes share (the config,
+// the packing cache, the sessions so far), written at each session's start.
+//
 // File layout: magic "SILODEMC", format version, the number of embedded states, then each as
 // (length, bytes of a state file, see state_file.h: its own header and checksum), then an
 // FNV-1a 64 checksum of everything before it. The first embedded state is the simulation now

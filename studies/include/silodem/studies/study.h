@@ -32,7 +32,8 @@ struct StudyOptions {
 // outDir/result.json atomically (also after each wall speed, with "complete": false).
 // While it runs, outDir/checkpoint.state holds its latest checkpoint: written at the start,
 // between phases, and every cfg.checkpoint_interval s of wall time within them; removed when
-// the study completes. Returns the final result. Throws StudyError / NumericalFailure (after
+// the study completes (replicas side by side: also one file a lane, see replicaLanes). Returns
+// the final result. Throws StudyError / NumericalFailure (after
 // which the last good checkpoint is still there) / StopRequested (after writing a checkpoint,
 // when options.control.stopRequested said so) / StateFileError (a damaged or mismatched
 // packing file: thrown before anything is written when the cached packing is the problem).
