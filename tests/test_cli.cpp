@@ -522,7 +522,7 @@ TEST(CliResume, ReplicasResumeToTheSameResult) {
 // Three replicas on two threads run in two lanes side by side, one thread each (lane 1 runs
 // replicas 0 and 2, lane 2 replica 1, then hands its thread to lane 1). The result must be bit
 // for bit that of the three in a row on both threads, snapshots included, also when the run
-// is killed at any checkpoint of either lane, once or twice, and resumed.
+// is killed at any checkpoint of either lane, once or twice, or at any moment, and resumed.
 TEST(CliSideBySide, ReplicasSideBySideEndAsInARowThroughCrashesAndResumes) {
   const fs::path root = tempDir("side-by-side");
   const std::vector<std::string> inARow{"packing.replicas=3", "threads=2", "replicas_at_once=1"};
@@ -564,18 +564,22 @@ TEST(CliSideBySide, ReplicasSideBySideEndAsInARowThroughCrashesAndResumes) {
     EXPECT_EQ(entries(out), (std::vector<std::string>{"result.json", "snapshots"}));
   }
 
-  // SIGTERM: both lanes checkpoint and the run exits with 128 + SIGTERM; the resume ends as the
-  // uninterrupted run.
-  {
-    SCOPED_TRACE("SIGTERM");
-    const fs::path out = root / "term" / "out";
+  // SIGTERM: both lanes checkpoint and the run exits with 128 + SIGTERM; SIGKILL at whatever
+  // moment the lanes are at once both have checkpointed. Each resume ends as the uninterrupted run.
+  for (int sig : {SIGTERM, SIGKILL}) {
+    SCOPED_TRACE(sig == SIGTERM ? "SIGTERM" : "SIGKILL");
+    const fs::path out = root / (sig == SIGTERM ? "term" : "kill") / "out";
     fs::create_directories(out.parent_path());
-    Process p(runArgs(out, 1000, true, sideBySide), {}, out.parent_path() / "log");
-    while (p.running() && !fs::exists(out / "result.json")) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    Process p(runArgs(out, sig == SIGTERM ? 1000 : 0.01, true, sideBySide), {}, out.parent_path() / "log");
+    auto ready = [&] {
+      return sig == SIGTERM ? fs::exists(out / "result.json")
+                            : fs::exists(out / "checkpoint-lane1.state") && fs::exists(out / "checkpoint-lane2.state");
+    };
+    while (p.running() && !ready()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ASSERT_TRUE(p.running()) << "the run ended before it could be stopped";
-    p.signal(SIGTERM);
+    p.signal(sig);
     o = p.wait();
-    ASSERT_EQ(o.code, 128 + SIGTERM) << o.err;
+    ASSERT_EQ(o.code, 128 + sig) << o.err;
     EXPECT_TRUE(fs::exists(out / "checkpoint-lane1.state"));
     EXPECT_TRUE(fs::exists(out / "checkpoint-lane2.state"));
     o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
