@@ -488,6 +488,30 @@ TEST(CliResume, InterruptedRunsEndExactlyAsTheUninterruptedOne) {
 
 // Replicas resume like one packing: crashes after replica 0 is done, in replica 1's pour and
 // between its wall runs, each resumed to the same result as the run never stopped.
+namespace {
+
+// In <root>/<at>/out: the small study with `sets`, checkpointing after every chunk, killed
+// right after checkpoint `at`; resumed and killed again after `again` if that comes; resumed to
+// the end. Returns the run folder.
+fs::path crashedTwiceAndResumed(const fs::path& root, const std::vector<std::string>& sets, const std::string& at,
+                                const std::string& again) {
+  std::string name = at;
+  name[name.find(':')] = '-';
+  const fs::path out = root / name / "out";
+  fs::create_directories(out.parent_path());
+  [&] {
+    Outcome o = cli(runArgs(out, 1e-6, true, sets), out.parent_path() / "log",
+                    {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=" + at});
+    ASSERT_EQ(o.code, 137) << "the crash point was not reached: " << o.err;
+    o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=" + again});
+    if (o.code == 137) o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
+    EXPECT_EQ(o.code, 0) << o.err;
+  }();
+  return out;
+}
+
+}  // namespace
+
 TEST(CliResume, ReplicasResumeToTheSameResult) {
   const fs::path root = tempDir("resume-replicas");
   // In a row (side by side is the next test's).
@@ -503,17 +527,9 @@ TEST(CliResume, ReplicasResumeToTheSameResult) {
   // 4 after replica 1's packing, 5 after its first wall run.
   for (const char* at : {"between:3", "between:4", "between:5"}) {
     SCOPED_TRACE(at);
-    std::string name = at;
-    name[name.find(':')] = '-';
-    const fs::path out = root / name / "out";
-    fs::create_directories(out.parent_path());
-    o = cli(runArgs(out, 1e-6, true, two), out.parent_path() / "log",
-            {std::string("SILODEM_TEST_CRASH_AFTER_CHECKPOINT=") + at});
-    ASSERT_EQ(o.code, 137) << "the crash point was not reached: " << o.err;
     // And once more inside the next phase of the resumed session.
-    o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=settle:1"});
-    if (o.code == 137) o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
-    EXPECT_EQ(o.code, 0) << o.err;
+    const fs::path out = crashedTwiceAndResumed(root, two, at, "settle:1");
+    if (HasFatalFailure()) return;
     expectSameResult(ref, out);
   }
   if (!HasFailure()) fs::remove_all(root);
@@ -549,17 +565,9 @@ TEST(CliSideBySide, ReplicasSideBySideEndAsInARowThroughCrashesAndResumes) {
   for (const char* at : {"start:1", "pour:3", "settle:2", "between:2", "between:5", "move:3", "relax:4",
                          "between:9"}) {
     SCOPED_TRACE(at);
-    std::string name = at;
-    name[name.find(':')] = '-';
-    const fs::path out = root / name / "out";
-    fs::create_directories(out.parent_path());
-    o = cli(runArgs(out, 1e-6, true, sideBySide), out.parent_path() / "log",
-            {std::string("SILODEM_TEST_CRASH_AFTER_CHECKPOINT=") + at});
-    ASSERT_EQ(o.code, 137) << "the crash point was not reached: " << o.err;
     // And once more inside a phase of the resumed session.
-    o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log", {"SILODEM_TEST_CRASH_AFTER_CHECKPOINT=move:2"});
-    if (o.code == 137) o = cli({"resume", out.string(), "--quiet"}, out.parent_path() / "log");
-    EXPECT_EQ(o.code, 0) << o.err;
+    const fs::path out = crashedTwiceAndResumed(root, sideBySide, at, "move:2");
+    if (HasFatalFailure()) return;
     expectSameResult(ref, out);
     EXPECT_EQ(entries(out), (std::vector<std::string>{"result.json", "snapshots"}));
   }

@@ -227,21 +227,25 @@ class StudySession {
     if (lanes_ == 1) {
       runLane(lane_[0]);
     } else {
-      std::vector<std::exception_ptr> ended(lanes_);
       std::vector<std::thread> threads;
       for (Lane& l : lane_)
-        threads.emplace_back([this, &l, &ended] {
+        threads.emplace_back([this, &l] {
           try {
             runLane(l);
+          } catch (const StopRequested& e) {
+            std::lock_guard<std::mutex> g(endMutex_);
+            stops_ += std::string(stops_.empty() ? "" : "; ") + e.what();
           } catch (...) {
-            ended[l.index] = std::current_exception();
-            // The other lanes checkpoint and stop at their next chunk.
-            if (!failed_.exchange(true)) firstFailed_ = l.index;
+            std::lock_guard<std::mutex> g(endMutex_);
+            if (!failure_) failure_ = std::current_exception();
+            failed_ = true;  // the other lanes checkpoint and stop at their next chunk
           }
           share_.finished(l.index);
         });
       for (std::thread& t : threads) t.join();
-      rethrowLaneEnds(ended);
+      // The first failure, else (every unfinished lane stopped) one stop naming their checkpoints.
+      if (failure_) std::rethrow_exception(failure_);
+      if (!stops_.empty()) throw StopRequested(stops_);
     }
 
     StudyResult result = lanes_ == 1 ? std::move(lane_[0].part) : merged();
@@ -307,13 +311,8 @@ class StudySession {
   // result lives in the lane (its checkpoint holds it whole, provenance included).
   void publish(Lane& lane) {
     std::lock_guard<std::mutex> g(resultMutex_);
-    if (lanes_ == 1) {
-      if (!lane.part.runs.empty() || speeds_ == 0) finishProvenance(lane.part);
-      summarize(lane.part);
-      writeResult(lane.part);
-      return;
-    }
-    StudyResult r = merged();
+    StudyResult all;
+    StudyResult& r = lanes_ == 1 ? lane.part : (all = merged());
     if (!r.runs.empty() || speeds_ == 0) finishProvenance(r);
     summarize(r);
     writeResult(r);
@@ -335,10 +334,7 @@ class StudySession {
       st["lane"] = lane.index;
       st["lanes"] = lanes_;
     }
-    {
-      std::lock_guard<std::mutex> g(resultMutex_);
-      st["result"] = toJson(lane.part);
-    }
+    st["result"] = toJson(lane.part);  // only this lane's thread changes its part
     lane.cp->study = std::move(st);
   }
 
@@ -518,26 +514,6 @@ class StudySession {
     }
   }
 
-  // After the lanes' threads ended: the first failure, else (every lane stopped) one stop.
-  void rethrowLaneEnds(const std::vector<std::exception_ptr>& ended) const {
-    if (!failed_) return;
-    std::string stops;
-    std::exception_ptr failure = ended[firstFailed_];
-    for (const std::exception_ptr& e : ended) {
-      if (!e) continue;
-      try {
-        std::rethrow_exception(e);
-      } catch (const StopRequested& s) {
-        stops += std::string(stops.empty() ? "" : "; ") + s.what();
-        if (e == failure) failure = nullptr;
-      } catch (...) {
-        if (!failure) failure = e;
-      }
-    }
-    if (failure) std::rethrow_exception(failure);
-    throw StopRequested(stops);
-  }
-
   const StudyConfig& cfg_;
   const nlohmann::json& cfgJson_;
   const StudyOptions& opt_;
@@ -555,7 +531,9 @@ class StudySession {
   mutable std::mutex resultMutex_;  // the lanes' parts, as one lane changes and another merges
   std::mutex progressMutex_;
   std::atomic<bool> failed_{false};
-  std::atomic<int> firstFailed_{0};
+  std::mutex endMutex_;  // how the lanes' threads ended
+  std::exception_ptr failure_;
+  std::string stops_;
 };
 
 nlohmann::json execute(const StudyConfig& cfg, const nlohmann::json& cfgJson, const StudyOptions& opt,
