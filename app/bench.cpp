@@ -51,8 +51,9 @@ int runBench(const BenchOptions& o) {
       const StageTimings& st = tm.stages;
       const double us = 1e6 / static_cast<double>(std::max<int64_t>(1, st.steps));
       const nlohmann::json stages = {{"drift", st.drift * us},          {"list_build", st.rebuild * us},
-                                     {"pair_forces", st.pairForces * us}, {"walls", st.walls * us},
-                                     {"gather_and_kick", st.kick * us},   {"checks", st.checks * us}};
+                                     {"near_build", st.nearBuild * us},   {"pair_forces", st.pairForces * us},
+                                     {"walls", st.walls * us},            {"gather_and_kick", st.kick * us},
+                                     {"checks", st.checks * us}};
       if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
                     "(%.2f s, %lld rebuilds, %.1f neighbours and %.2f contacts per particle, %.0f B a grain, "
@@ -60,8 +61,9 @@ int runBench(const BenchOptions& o) {
                     cs.name, pk.state.particles.size(), cs.radius, t, o.steps, SceneConfig{}.skin, tm.rate,
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
                     tm.contactsPerParticle, perGrain, tm.activeThreads, tm.activeThreads == 1 ? "" : "s");
-        std::printf("      us a step: drift %.1f, list build %.1f, pair forces %.1f, walls %.1f, gather+kick %.1f, "
-                    "checks %.1f\n", st.drift * us, st.rebuild * us, st.pairForces * us, st.walls * us,
+        std::printf("      us a step: drift %.1f, list build %.1f, near build %.1f (%lld), pair forces %.1f, "
+                    "walls %.1f, gather+kick %.1f, checks %.1f\n", st.drift * us, st.rebuild * us,
+                    st.nearBuild * us, static_cast<long long>(st.nearBuilds), st.pairForces * us, st.walls * us,
                     st.kick * us, st.checks * us);
       }
       jc["threads"][std::to_string(t)] = {{"particle_steps_per_second", tm.rate}, {"seconds", tm.seconds},

@@ -69,8 +69,9 @@ int runSavings(const BenchOptions& o) {
   std::fprintf(stderr, "bench: settling the packings (%d grains, R = %g d, with and without friction)...\n", n, radius);
   const Packing frictional = buildPacking(n, radius, "paper", o.cacheDir);
   const Packing frictionless = buildPacking(n, radius, "frictionless", o.cacheDir);
-  EngineAids::ExtraWork none, rotation, tangential, immobilePairs, perGrain;
+  EngineAids::ExtraWork none, rotation, tangential, immobilePairs, perGrain, farPairs;
   rotation.rotation = true;
+  farPairs.farPairs = true;
   perGrain.perGrainProperties = true;
   tangential.tangential = true;
   immobilePairs.immobilePairs = true;
@@ -78,6 +79,7 @@ int runSavings(const BenchOptions& o) {
       {"frictional scene, as needed", &frictional, none},
       {"frictional scene + pairs of immobile base grains", &frictional, immobilePairs},
       {"frictional scene + radius and mass read per grain", &frictional, perGrain},
+      {"frictional scene + every listed pair tested each step", &frictional, farPairs},
       {"frictionless scene, as needed", &frictionless, none},
       {"frictionless scene + rotation integrated", &frictionless, rotation},
       {"frictionless scene + tangential springs and rotation", &frictionless, tangential},
@@ -123,8 +125,8 @@ int runSavings(const BenchOptions& o) {
   out["method"] = "best of 3 interleaved repetitions per variant; particle-steps per second";
   auto rel = [&](size_t k, size_t base) { return t[k].rate / t[base].rate; };
   // Indices into vs.
-  constexpr size_t kFrictional = 0, kImmobilePairs = 1, kPerGrain = 2, kFrictionless = 3, kRotation = 4,
-                   kTangential = 5;
+  constexpr size_t kFrictional = 0, kImmobilePairs = 1, kPerGrain = 2, kFarPairs = 3, kFrictionless = 4,
+                   kRotation = 5, kTangential = 6;
   for (size_t k = 0; k < vs.size(); ++k)
     out["variants"].push_back({{"name", vs[k].name},
                                {"particle_steps_per_second", t[k].rate},
@@ -134,6 +136,7 @@ int runSavings(const BenchOptions& o) {
       {"immobile_pairs_speedup", rel(kFrictional, kImmobilePairs)},
       {"immobile_pair_list_fraction", 1 - t[kFrictional].neighborsPerParticle / t[kImmobilePairs].neighborsPerParticle},
       {"alike_grains_constants_speedup", rel(kFrictional, kPerGrain)},
+      {"near_pairs_only_speedup", rel(kFrictional, kFarPairs)},
       {"rotation_speedup", rel(kFrictionless, kRotation)},
       {"tangential_and_rotation_speedup", rel(kFrictionless, kTangential)},
       {"frictionless_over_frictional", rel(kFrictionless, kFrictional)},
@@ -159,6 +162,8 @@ int runSavings(const BenchOptions& o) {
   std::printf("  never listing immobile pairs: %.3fx (they are %.2f %% of the list)\n", rel(kFrictional, kImmobilePairs),
               100 * (1 - t[kFrictional].neighborsPerParticle / t[kImmobilePairs].neighborsPerParticle));
   std::printf("  one radius and mass as constants (all grains alike): %.3fx\n", rel(kFrictional, kPerGrain));
+  std::printf("  testing only the pairs within the second skin (%g d) each step: %.3fx\n", kNearSkin,
+              rel(kFrictional, kFarPairs));
   std::printf("  skipping rotation without friction: %.3fx\n", rel(kFrictionless, kRotation));
   std::printf("  skipping tangential work, springs and rotation without friction: %.3fx\n", rel(kFrictionless, kTangential));
   std::printf("  a series sample (height, apparent mass, saturation stress, kinetic energy) costs %.3g ms = %.2f steps;\n"

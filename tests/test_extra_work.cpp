@@ -59,20 +59,46 @@ TEST(ExtraWork, ImmobilePairsAreOnlyListedWhenAskedFor) {
   EXPECT_GT(full.neighborEntries(), lean.neighborEntries());
 }
 
-// Alike grains use constants for radius and mass; reading them per grain gives the same bits.
-TEST(ExtraWork, ConstantsForAlikeGrainsChangeNothing) {
-  auto pour = [](bool perGrain) {
-    SceneConfig c;
-    c.cylinderRadius = 4;
-    EngineAids aids;
-    aids.extraWork.perGrainProperties = perGrain;
-    Simulation sim = studies::baseAndColumn(c, 300, 7, 3.0, 1.1, aids);
-    EXPECT_TRUE(sim.step(12000));
-    return sim;
-  };
-  const Simulation lean = pour(false), full = pour(true);
+namespace {
+
+// A frictional column of 300 alike grains poured for 12,000 steps (stage timings on).
+Simulation frictionalPour(const EngineAids::ExtraWork& extra, uint64_t seed) {
+  SceneConfig c;
+  c.cylinderRadius = 4;
+  EngineAids aids;
+  aids.extraWork = extra;
+  Simulation sim = studies::baseAndColumn(c, 300, seed, 3.0, 1.1, aids);
+  sim.setStageTiming(true);
+  EXPECT_TRUE(sim.step(12000));
+  return sim;
+}
+
+void expectSameTrajectory(const Simulation& lean, const Simulation& full) {
   EXPECT_TRUE(sameBits(lean.particles().pos, full.particles().pos));
   EXPECT_TRUE(sameBits(lean.particles().vel, full.particles().vel));
   EXPECT_TRUE(sameBits(lean.particles().omega, full.particles().omega));
   EXPECT_GT(lean.observe().kineticRotational, 0);  // friction and rotation in play
+}
+
+}  // namespace
+
+// Alike grains use constants for radius and mass; reading them per grain gives the same bits.
+TEST(ExtraWork, ConstantsForAlikeGrainsChangeNothing) {
+  EngineAids::ExtraWork perGrain;
+  perGrain.perGrainProperties = true;
+  expectSameTrajectory(frictionalPour({}, 7), frictionalPour(perGrain, 7));
+}
+
+// Each step tests only the listed pairs within the second skin (near_list.h); testing every
+// listed pair gives the same bits. A falling column: grains close in on each other fast, the
+// near entries are rebuilt many times between list builds, and friction keeps springs.
+TEST(ExtraWork, TestingOnlyNearPairsChangesNothing) {
+  EngineAids::ExtraWork farPairs;
+  farPairs.farPairs = true;
+  const Simulation lean = frictionalPour({}, 5);
+  expectSameTrajectory(lean, frictionalPour(farPairs, 5));
+  // Between the list builds (and the renumberings every 1,000 steps) the near entries were
+  // rebuilt on their own: the second skin was in play.
+  const StageTimings t = lean.stageTimings();
+  EXPECT_GT(t.nearBuilds, t.rebuilds + 12000 / 1000 + 10);
 }

@@ -12,6 +12,7 @@
 
 #include "contact_law.h"
 #include "force_blocks.h"
+#include "near_list.h"
 #include "neighbor_list.h"
 #include "pair_kernel.h"
 #include "spatial_order.h"
@@ -63,6 +64,7 @@ struct Simulation::Impl {
   int nMobile = 0;             // slots [0, nMobile) hold the mobile grains (once ordered)
   NeighborList list;
   ForceBlocks blocks;
+  NearList near;  // the list's entries within the second skin (near_list.h)
   CylinderWall side;  // its springs and last vertical forces per slot (walls.h)
   PlaneWall floor;
   std::vector<int32_t> wallCand;             // slots that may touch a wall before the next build
@@ -254,6 +256,7 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
     list.builds = builds;  // a renumbering, not a build
   }
   blocks.build(list, static_cast<int>(n), pairFriction);
+  near.resize(list.entries(), n);
   findWallCandidates();
   listDirty = false;
   pubStale = true;
@@ -314,13 +317,18 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
 // as many steps as run without a list build. Each thread owns the particles of its blocks
 // (force_blocks.h) for the whole region:
 //   1. half kick + drift of its mobile grains, tracking the largest displacement since the
-//      list build; barrier; if any grain moved half the skin, leave the region to rebuild;
-//   2. pair forces of its blocks (Newton's third law inside a block, the cross buffer across);
-//      barrier;
-//   3. wall forces of its wall candidates, the cross-buffer gather and the second half kick.
-// Step 3 touches only the thread's own grains and step 1 of the next step too, so no barrier
-// is needed between them: two barriers a step. No atomics anywhere, and every sum runs in an
-// order fixed by the blocks and the list, so the result is bit-identical for any thread count.
+//      near build; barrier;
+//   2. when a grain moved half the second skin, or the list was just built: the list's own
+//      moves are checked (one more barrier), and when they could reach half the skin before
+//      the next check the region is left to rebuild the list; else each thread rebuilds the
+//      near entries of its blocks (near_list.h);
+//   3. pair forces of its blocks over their near entries (Newton's third law inside a block,
+//      the cross buffer across); barrier;
+//   4. wall forces of its wall candidates, the cross-buffer gather and the second half kick.
+// Step 4 touches only the thread's own grains and step 1 of the next step too, so no barrier
+// is needed between them: two barriers a step, three when the near entries are rebuilt. No
+// atomics anywhere, and every sum runs in an order fixed by the blocks and the list, so the
+// result is bit-identical for any thread count.
 template <NormalLaw L, bool PF, bool WF, bool RotAlways, bool U>
 Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps, bool startAtForces) {
   constexpr bool Rot = PF || WF || RotAlways;  // without friction no torque can arise
@@ -329,7 +337,16 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const int T = std::min(s.team, ForceBlocks::kBlocks);
   const int nMob = s.nMobile;
   const double dt = s.cfg.dt, half = 0.5 * dt;
-  const double halfSkin2 = 0.25 * s.cfg.skin * s.cfg.skin;
+  // The second skin (near_list.h), no wider than the list's own (with skin 0 both are empty);
+  // as wide as the list's, the near entries are all of them.
+  const double nearSkin = s.aids.extraWork.farPairs ? s.cfg.skin : std::min(s.cfg.skin, NearList::kSkin);
+  // Each step checks only the moves since the near build, against half the second skin (less
+  // a hair, so that the bound on how close a left-out pair can come holds with the rounding
+  // of the distances). The list's own moves are checked at near builds only: a list that
+  // holds there for moves of half the skin less half the second skin holds until the next.
+  const double nearHalf2 = 0.25 * (1 - 1e-9) * nearSkin * nearSkin;
+  const double listSlack = 0.5 * (s.cfg.skin - nearSkin);
+  const double listHalf2 = (1 - 1e-9) * listSlack * listSlack;
   const bool forced = s.aids.rebuildEveryStep;
   const Vec3 g = s.cfg.gravity;
   const double mu = s.cfg.contact.mu;
@@ -346,6 +363,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   Vec3* __restrict force = p.force.data();
   Vec3* __restrict torque = p.torque.data();
   const Vec3* __restrict buildPos = s.list.buildPos.data();
+  const Vec3* __restrict nearBuiltAt = s.near.builtAt.data();
   const int32_t* __restrict cand = s.wallCand.data();
   const uint8_t* __restrict wallFlags = s.wallFlags.data();
   double* threadMax = s.threadMax.data();
@@ -353,8 +371,11 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
                            s.uRadius,       s.uMass,          s.uInvMass,          s.uInvInertia};
   const PairKernelData kd{s.list.offsets.data(), s.list.partner.data(), PF ? s.list.shear.data() : nullptr,
                           s.blocks.crossBegin.data(), s.blocks.crossSlot.data(), s.blocks.crossF.data(),
-                          PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque, gp, g, mu, lc};
+                          PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque,
+                          s.near.slots.data(), s.near.localEnd.data(), s.near.end.data(), s.near.builtAt.data(),
+                          nearSkin, gp, g, mu, lc};
   auto pairBlock = [&kd](int b0, int b1) { pairForces<L, PF, Rot, U>(kd, b0, b1); };
+  auto nearBlock = [&kd](int b0, int b1) { buildNearEntries<PF, U>(kd, b0, b1); };
 
   RunResult result;
   auto body = [&](int tid) {
@@ -374,30 +395,52 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       }
     };
     bool atForces = startAtForces;
+    bool nearDue = s.near.dirty;
     int64_t k = 0;
     bool rebuild = false, moved = false;
     for (;;) {
       if (!atForces) {
         if (k == maxSteps) break;
-        double md = 0;
+        double mdNear = 0;
         for (int i = m0; i < m1; ++i) {
           vel[i] += (half * gp.invMassOf<U>(i)) * force[i];
           pos[i] += dt * vel[i];
           if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * torque[i];
-          md = std::max(md, norm2(pos[i] - buildPos[i]));
+          mdNear = std::max(mdNear, norm2(pos[i] - nearBuiltAt[i]));
         }
-        threadMax[tid * kPad] = md;
+        threadMax[tid * kPad] = mdNear;
         t += dt;
         ++stepsDone;
         sync();
-        double maxDisp2 = 0;
-        for (int q = 0; q < T; ++q) maxDisp2 = std::max(maxDisp2, threadMax[q * kPad]);
+        double maxNear2 = 0;
+        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, threadMax[q * kPad]);
+        nearDue = nearDue || maxNear2 > nearHalf2;
         sc.lap(s.times.drift);
-        moved = forced || maxDisp2 > halfSkin2;
-        if (moved || reorderDue(stepsDone)) { rebuild = true; break; }
+        if (forced || reorderDue(stepsDone)) { rebuild = true; moved = forced; break; }
+      }
+      if (nearDue) {
+        // The list must hold until the next near build: the list's own moves are checked
+        // here, also right after a renumbering (which keeps the last build's pairs).
+        double md = 0;
+        for (int i = m0; i < m1; ++i) md = std::max(md, norm2(pos[i] - buildPos[i]));
+        // Its own slot: a thread still reading the near maxima must not see this.
+        threadMax[tid * kPad + 1] = md;
+        sync();
+        moved = false;
+        for (int q = 0; q < T; ++q) moved = moved || threadMax[q * kPad + 1] > listHalf2;
+        sc.lap(s.times.drift);
+        if (moved) { rebuild = true; break; }
       }
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
+      if (nearDue) {
+        // Each thread its own grains: no barrier, since the forces of a grain read only its
+        // own near entries (and the positions, which the drift's barrier made current).
+        for (int b = bFirst; b < bLast; ++b) nearBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
+        nearDue = false;
+        if (tid == 0) ++s.times.nearBuilds;
+        sc.lap(s.times.nearBuild);
+      }
       for (int b = bFirst; b < bLast; ++b) pairBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
       sync();
       sc.lap(s.times.pairForces);
@@ -431,6 +474,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     if (tid == 0) {
       s.time = t;
       s.steps = stepsDone;
+      // Built at this region's last forces, or, when it stops for a list build, made dirty by it.
+      s.near.dirty = false;
       result = {k, rebuild, moved};
     }
   };
@@ -629,7 +674,7 @@ size_t Simulation::memoryBytes() const {
   b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
        vb(s.seeds_.partner) + vb(s.seeds_.shear);
-  return b + s.list.bytes() + s.blocks.bytes();
+  return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes();
 }
 
 Observables Simulation::observe() const {

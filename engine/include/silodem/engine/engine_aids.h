@@ -13,6 +13,7 @@ struct EngineAids {
     bool rotation = false;            // integrate rotation even where no torque can arise
     bool immobilePairs = false;       // list (and compute) pairs of two immobile base grains
     bool perGrainProperties = false;  // read radius and mass per grain even when all are alike
+    bool farPairs = false;            // test every listed pair each step, not only the near ones
   } extraWork;
 };
 

@@ -25,6 +25,10 @@ struct SceneConfig {
   int threads = 1;             // OpenMP threads step() may use (see Simulation::setThreads)
 };
 
+// The second skin, d: each step tests only the listed pairs within it (engine/README.md). It
+// changes no result, only the speed; capped at SceneConfig::skin.
+inline constexpr double kNearSkin = 0.02;
+
 // A contact as seen from outside the engine, for stress, zeta and wall measurements.
 enum class ContactKind : int8_t { Pair = 0, SideWall = 1, Floor = 2 };
 struct ContactRecord {
@@ -73,8 +77,8 @@ struct EngineState {
 // Wall time of each stage of the step, summed since timing was switched on (bench only; the
 // times are those of thread 0, waits for the other threads included).
 struct StageTimings {
-  double drift = 0, rebuild = 0, pairForces = 0, walls = 0, kick = 0, checks = 0;
-  int64_t steps = 0, rebuilds = 0;
+  double drift = 0, rebuild = 0, nearBuild = 0, pairForces = 0, walls = 0, kick = 0, checks = 0;
+  int64_t steps = 0, rebuilds = 0, nearBuilds = 0;
 };
 
 struct NumericalError {
