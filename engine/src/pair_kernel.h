@@ -1,6 +1,7 @@
 #pragma once
-// The pair-force stage of one block (force_blocks.h): every listed pair of the block's grains
-// once, Newton's third law inside the block, the cross buffer for partners in later blocks.
+// The pair-force stage of one block (force_blocks.h): every near pair (near_list.h) of the
+// block's grains once, Newton's third law inside the block, the cross buffer for partners in
+// later blocks; and the near build of a block.
 // A function of plain locals: through the step's references every store to a force could
 // alias a constant (both are doubles), and the compiler would reload them all per contact.
 #include <cmath>

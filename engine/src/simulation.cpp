@@ -92,8 +92,8 @@ struct Simulation::Impl {
   std::vector<int32_t> newIndex_;
   SpringSeeds seeds_;
 
-  // Steps completed; whether the run stopped (after a drift) for a list build, and if so
-  // whether a grain moved half the skin (else the build only renumbers).
+  // Steps completed; whether the run stopped for a list build, and if so whether the grains
+  // moved too far for the list to hold (else the build only renumbers).
   struct RunResult { int64_t completed = 0; bool needRebuild = false; bool moved = false; };
   using RunFn = RunResult (*)(Impl&, int64_t, bool);
   RunFn runFn = nullptr;
@@ -363,7 +363,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   Vec3* __restrict force = p.force.data();
   Vec3* __restrict torque = p.torque.data();
   const Vec3* __restrict buildPos = s.list.buildPos.data();
-  const Vec3* __restrict nearBuiltAt = s.near.builtAt.data();
+  // Not restrict: the near build writes these positions through the kernel's data.
+  const Vec3* nearBuiltAt = s.near.builtAt.data();
   const int32_t* __restrict cand = s.wallCand.data();
   const uint8_t* __restrict wallFlags = s.wallFlags.data();
   double* threadMax = s.threadMax.data();
@@ -474,8 +475,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     if (tid == 0) {
       s.time = t;
       s.steps = stepsDone;
-      // Built at this region's last forces, or, when it stops for a list build, made dirty by it.
-      s.near.dirty = false;
+      // Still due only if the region stopped before the forces (a list build follows, which
+      // makes them due anyway) or ran no step.
+      s.near.dirty = nearDue;
       result = {k, rebuild, moved};
     }
   };
