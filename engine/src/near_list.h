@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "silodem/engine/simulation.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -23,11 +22,6 @@ struct NearEntry {
 };
 
 struct NearList {
-  // The second skin (kNearSkin in simulation.h): small enough to drop most untouching pairs
-  // of a pile at rest, large enough that grains falling at a few d/tau rebuild the near
-  // entries only every 10 to 20 steps. 0.05, 0.02, 0.01 and 0.005 d were timed: 0.02 and
-  // below were alike, and 0.05 slower at rest.
-  static constexpr double kSkin = kNearSkin;
   std::vector<NearEntry> slots;        // sized as the Verlet list; particle i uses [off[i], end[i])
   std::vector<int32_t> localEnd, end;  // per particle: end of its in-block entries, of all
   std::vector<Vec3> builtAt;           // positions at the near build

@@ -339,7 +339,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const double dt = s.cfg.dt, half = 0.5 * dt;
   // The second skin (near_list.h), no wider than the list's own (with skin 0 both are empty);
   // as wide as the list's, the near entries are all of them.
-  const double nearSkin = s.aids.extraWork.farPairs ? s.cfg.skin : std::min(s.cfg.skin, NearList::kSkin);
+  const double nearSkin = s.aids.extraWork.farPairs ? s.cfg.skin : std::min(s.cfg.skin, kNearSkin);
   // Each step checks only the moves since the near build, against half the second skin (less
   // a hair, so that the bound on how close a left-out pair can come holds with the rounding
   // of the distances). The list's own moves are checked at near builds only: a list that
@@ -431,10 +431,6 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         for (int q = 0; q < T; ++q) moved = moved || threadMax[q * kPad + 1] > listHalf2;
         sc.lap(s.times.drift);
         if (moved) { rebuild = true; break; }
-      }
-      atForces = false;
-      const double vWall = s.program.velocity(t - s.programStart);
-      if (nearDue) {
         // Each thread its own grains: no barrier, since the forces of a grain read only its
         // own near entries (and the positions, which the drift's barrier made current).
         for (int b = bFirst; b < bLast; ++b) nearBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
@@ -442,6 +438,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         if (tid == 0) ++s.times.nearBuilds;
         sc.lap(s.times.nearBuild);
       }
+      atForces = false;
+      const double vWall = s.program.velocity(t - s.programStart);
       for (int b = bFirst; b < bLast; ++b) pairBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
       sync();
       sc.lap(s.times.pairForces);

@@ -26,7 +26,10 @@ struct SceneConfig {
 };
 
 // The second skin, d: each step tests only the listed pairs within it (engine/README.md). It
-// changes no result, only the speed; capped at SceneConfig::skin.
+// changes no result, only the speed; capped at SceneConfig::skin. Small enough to drop most
+// untouching pairs of a pile at rest, large enough that grains falling at a few d/tau rebuild
+// the near entries only every 10 to 20 steps. 0.05, 0.02, 0.01 and 0.005 d were timed: 0.02
+// and below were alike, and 0.05 slower at rest.
 inline constexpr double kNearSkin = 0.02;
 
 // A contact as seen from outside the engine, for stress, zeta and wall measurements.
