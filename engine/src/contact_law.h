@@ -18,6 +18,9 @@ struct ContactResult {
   Vec3 nxFt;     // n x F_t; the torque on a sphere of radius a touching here is -a * nxFt
   double fn;     // |F_n|
   double ft;     // |F_t|
+  // force = normal + tangential, rounded after each: a caller that needs its parts apart (the
+  // pair kernel's lanes, pair_kernel.h) adds them itself. Unused, they cost nothing.
+  Vec3 normal, tangential;
 };
 
 // delta > 0: overlap; n: unit normal from the partner to i; vrel: relative surface velocity of
@@ -32,9 +35,11 @@ inline ContactResult contactForce(double delta, Vec3 n, Vec3 vrel, double meff, 
   ContactResult r;
   r.fn = std::fabs(fnScalar);
   r.force = fnScalar * n;
+  r.normal = r.force;
   if constexpr (!Friction) {
     r.nxFt = {};
     r.ft = 0;
+    r.tangential = {};
     return r;
   } else {
     const Vec3 vt = vrel - vn * n;
@@ -60,6 +65,7 @@ inline ContactResult contactForce(double delta, Vec3 n, Vec3 vrel, double meff, 
     }
     if constexpr (UpdateHistory) shear = s;
     r.force += ft;
+    r.tangential = ft;
     r.nxFt = cross(n, ft);
     return r;
   }

@@ -4,6 +4,7 @@
 // later blocks; and the near build of a block.
 // A function of plain locals: through the step's references every store to a force could
 // alias a constant (both are doubles), and the compiler would reload them all per contact.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -79,8 +80,16 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1) {
 }
 
 // PF: pair friction; Rot: torques kept; U: grain properties are the constants.
+// The block's grains go in chunks of at most kBatch near entries, each in three passes:
+//   A. gather, entry by entry: the separation, the relative velocity, the spring;
+//   B. the contact law over the chunk's entries, each independent of the others, so the
+//      processor overlaps them (and the compiler may run them in vector lanes);
+//   C. the forces added up, grain by grain and entry by entry, in the order of the list.
+// Every quantity is computed by the same operations as in one pass, and every sum keeps its
+// terms and their order: the bits are those of a single pass over the entries.
 template <NormalLaw L, bool PF, bool Rot, bool U>
 inline void pairForces(const PairKernelData& kd, int b0, int b1) {
+  constexpr int kBatch = 128;
   const int32_t* __restrict off = kd.off;
   Vec3* __restrict shear = kd.shear;
   const int32_t* __restrict crossBegin = kd.crossBegin;
@@ -107,57 +116,133 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
     force[k] = k < nMob ? gp.massOf<U>(k) * g : Vec3{};
     if constexpr (Rot) torque[k] = {};
   }
-  for (int i = b0; i < b1; ++i) {
-    const Vec3 ri = pos[i], vi = vel[i], wi = omega[i];
-    const double ai = gp.radiusOf<U>(i);
-    const double imi = gp.invMassOf<U>(i);
-    Vec3 Fi{}, Ti{};
-    const int split = crossBegin[i];
-    Vec3* __restrict cf = crossF + (crossSlot[i] - split);
-    Vec3* __restrict ct = PF ? crossT + (crossSlot[i] - split) : nullptr;
-    // One entry; Local (a compile-time flag): the partner is in this block. Two loops, since
-    // a block's entries come first in each run, so the loop body has no test for it.
-    auto entry = [&](NearEntry ne, auto localTag) {
-      constexpr bool Local = decltype(localTag)::value;
-      const int e = ne.entry, j = ne.partner;
-      const Vec3 d = ri - pos[j];
-      const double r2 = norm2(d);
-      const double aj = gp.radiusOf<U>(j);
-      const double rs = U ? rsU : ai + aj;
-      if (r2 >= rs * rs) {
-        if constexpr (PF) shear[e] = {};
-        if constexpr (!Local) {
+  // The chunk's entries, one lane each (structure of arrays, so pass B can run in lanes); one
+  // object, so that every field is at a fixed offset from the stack pointer.
+  struct Lanes {
+    alignas(64) double dx[kBatch], dy[kBatch], dz[kBatch], r2[kBatch], rs[kBatch], meff[kBatch];
+    alignas(64) double vx[kBatch], vy[kBatch], vz[kBatch];  // vi - vj
+    alignas(64) double wx[kBatch], wy[kBatch], wz[kBatch];  // ai wi + aj wj
+    alignas(64) double sx[kBatch], sy[kBatch], sz[kBatch];  // the spring, then its update
+    alignas(64) double nx[kBatch], ny[kBatch], nz[kBatch];  // the normal force
+    alignas(64) double fx[kBatch], fy[kBatch], fz[kBatch];  // the tangential force
+    alignas(64) double tx[kBatch], ty[kBatch], tz[kBatch];  // n x F_t
+    bool touch[kBatch];
+  } ln;
+  // Cursors: grain and near slot where pass A and pass C go on; the sums of C's grain.
+  int ia = b0, ta = b0 < b1 ? off[b0] : 0, ic = ia, tc = ta;
+  Vec3 Fi{}, Ti{};
+  while (ic < b1) {
+    // A. Gather the next kBatch near entries (fewer at the block's end).
+    int n = 0;
+    while (ia < b1 && n < kBatch) {
+      if (ta == nearEnd[ia]) {
+        if (++ia < b1) ta = off[ia];
+        continue;
+      }
+      const Vec3 ri = pos[ia], vi = vel[ia];
+      const double ai = gp.radiusOf<U>(ia);
+      const double imi = gp.invMassOf<U>(ia);
+      const int tEnd = std::min(nearEnd[ia], ta + (kBatch - n));
+      for (; ta < tEnd; ++ta, ++n) {
+        const NearEntry ne = near[ta];
+        const int e = ne.entry, j = ne.partner;
+        const Vec3 d = ri - pos[j];
+        const double r2 = norm2(d);
+        const double aj = gp.radiusOf<U>(j);
+        const double rs = U ? rsU : ai + aj;
+        ln.dx[n] = d.x; ln.dy[n] = d.y; ln.dz[n] = d.z;
+        ln.r2[n] = r2;
+        ln.rs[n] = rs;
+        ln.touch[n] = r2 < rs * rs;
+        const Vec3 v = vi - vel[j];
+        ln.vx[n] = v.x; ln.vy[n] = v.y; ln.vz[n] = v.z;
+        if constexpr (PF) {
+          const Vec3 w = ai * omega[ia] + aj * omega[j];
+          ln.wx[n] = w.x; ln.wy[n] = w.y; ln.wz[n] = w.z;
+          const Vec3 sh = shear[e];
+          ln.sx[n] = sh.x; ln.sy[n] = sh.y; ln.sz[n] = sh.z;
+        }
+        double meff;
+        if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
+        else meff = 1.0 / (imi + gp.invMass[j]);
+        ln.meff[n] = meff;
+      }
+    }
+    // B. The contact law, lane by lane (a lane that does not touch is computed and dropped).
+// no pragma
+    for (int l = 0; l < n; ++l) {
+      const Vec3 d{ln.dx[l], ln.dy[l], ln.dz[l]};
+      const double r = std::sqrt(ln.r2[l]);
+      const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
+      Vec3 vrel{ln.vx[l], ln.vy[l], ln.vz[l]};
+      // The rotational part of the surface velocity is tangential: only friction sees it.
+      if constexpr (PF) vrel -= cross(Vec3{ln.wx[l], ln.wy[l], ln.wz[l]}, nrm);
+      Vec3 sh{};
+      if constexpr (PF) sh = {ln.sx[l], ln.sy[l], ln.sz[l]};
+      const ContactResult c = contactForce<L, PF, true>(ln.rs[l] - r, nrm, vrel, ln.meff[l], mu, lc, sh);
+      // The parts apart: added here, the compiler would fuse the normal force's product
+      // into the sum, which the scalar form (walls, contacts()) does not.
+      ln.nx[l] = c.normal.x; ln.ny[l] = c.normal.y; ln.nz[l] = c.normal.z;
+      ln.fx[l] = c.tangential.x; ln.fy[l] = c.tangential.y; ln.fz[l] = c.tangential.z;
+      if constexpr (PF) {
+        ln.tx[l] = c.nxFt.x; ln.ty[l] = c.nxFt.y; ln.tz[l] = c.nxFt.z;
+        ln.sx[l] = sh.x; ln.sy[l] = sh.y; ln.sz[l] = sh.z;
+      }
+    }
+    // C. The sums, in the list's order; a grain's sums are added when its entries are done.
+    for (int q = 0; ic < b1;) {
+      if (tc == nearEnd[ic]) {
+        force[ic] += Fi;
+        if constexpr (Rot) torque[ic] += Ti;
+        Fi = {};
+        Ti = {};
+        if (++ic < b1) tc = off[ic];
+        continue;
+      }
+      if (q == n) break;
+      const double ai = gp.radiusOf<U>(ic);
+      const int split = crossBegin[ic];
+      Vec3* __restrict cf = crossF + (crossSlot[ic] - split);
+      Vec3* __restrict ct = PF ? crossT + (crossSlot[ic] - split) : nullptr;
+      const int tLocal = std::min(nearLocalEnd[ic], tc + (n - q));
+      for (; tc < tLocal; ++tc, ++q) {
+        const NearEntry ne = near[tc];
+        const int e = ne.entry, j = ne.partner;
+        if (!ln.touch[q]) {
+          if constexpr (PF) shear[e] = {};
+          continue;
+        }
+        const Vec3 f = Vec3{ln.nx[q], ln.ny[q], ln.nz[q]} + Vec3{ln.fx[q], ln.fy[q], ln.fz[q]};
+        Fi += f;
+        force[j] -= f;
+        if constexpr (PF) {
+          const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
+          shear[e] = {ln.sx[q], ln.sy[q], ln.sz[q]};
+          Ti -= ai * nxFt;
+          torque[j] -= gp.radiusOf<U>(j) * nxFt;
+        }
+      }
+      if (tc < nearLocalEnd[ic]) break;  // the chunk ended inside the grain's local entries
+      const int tEnd = std::min(nearEnd[ic], tc + (n - q));
+      for (; tc < tEnd; ++tc, ++q) {
+        const int e = near[tc].entry;
+        if (!ln.touch[q]) {
+          if constexpr (PF) shear[e] = {};
           cf[e] = {};
           if constexpr (PF) ct[e] = {};
+          continue;
         }
-        return;
+        const Vec3 f = Vec3{ln.nx[q], ln.ny[q], ln.nz[q]} + Vec3{ln.fx[q], ln.fy[q], ln.fz[q]};
+        Fi += f;
+        cf[e] = f;
+        if constexpr (PF) {
+          const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
+          shear[e] = {ln.sx[q], ln.sy[q], ln.sz[q]};
+          Ti -= ai * nxFt;
+          ct[e] = nxFt;
+        }
       }
-      const double r = std::sqrt(r2);
-      const Vec3 nrm = r > 0 ? (1.0 / r) * d : Vec3{0, 0, 1};
-      Vec3 vrel = vi - vel[j];
-      // The rotational part of the surface velocity is tangential: only friction sees it.
-      if constexpr (PF) vrel -= cross(ai * wi + aj * omega[j], nrm);
-      double meff;
-      if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
-      else meff = 1.0 / (imi + gp.invMass[j]);
-      Vec3 dummy{};
-      const ContactResult c =
-          contactForce<L, PF, true>(rs - r, nrm, vrel, meff, mu, lc, PF ? shear[e] : dummy);
-      Fi += c.force;
-      if constexpr (PF) Ti -= ai * c.nxFt;
-      if constexpr (Local) {
-        force[j] -= c.force;
-        if constexpr (PF) torque[j] -= aj * c.nxFt;
-      } else {
-        cf[e] = c.force;
-        if constexpr (PF) ct[e] = c.nxFt;
-      }
-    };
-    const int qLocal = nearLocalEnd[i], qEnd = nearEnd[i];
-    for (int q = off[i]; q < qLocal; ++q) entry(near[q], std::true_type{});
-    for (int q = qLocal; q < qEnd; ++q) entry(near[q], std::false_type{});
-    force[i] += Fi;
-    if constexpr (Rot) torque[i] += Ti;
+    }
   }
 }
 

@@ -324,7 +324,8 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
 //      near entries of its blocks (near_list.h);
 //   3. pair forces of its blocks over their near entries (Newton's third law inside a block,
 //      the cross buffer across); barrier;
-//   4. wall forces of its wall candidates, the cross-buffer gather and the second half kick.
+//   4. wall forces of its wall candidates, the cross-buffer gather and the second half kick,
+//      in the same pass as step 1 of the next step (unless the region ends there).
 // Step 4 touches only the thread's own grains and step 1 of the next step too, so no barrier
 // is needed between them: two barriers a step, three when the near entries are rebuilt. No
 // atomics anywhere, and every sum runs in an order fixed by the blocks and the list, so the
@@ -399,15 +400,44 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     bool nearDue = s.near.dirty;
     int64_t k = 0;
     bool rebuild = false, moved = false;
+    // The half kick and drift of a step, and the largest squared move since the near build.
+    auto halfKickAndDrift = [&](int i, Vec3 F, Vec3 Tq, double& mdNear) {
+      vel[i] += (half * gp.invMassOf<U>(i)) * F;
+      pos[i] += dt * vel[i];
+      if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * Tq;
+      mdNear = std::max(mdNear, norm2(pos[i] - nearBuiltAt[i]));
+    };
+    // Wall forces done, the cross buffer's reactions are gathered and the second half kick
+    // given; with Drift, the next step's half kick and drift follow in the same pass (the
+    // same operations on the same values as a pass of their own, so the same bits).
+    double mdNear = 0;
+    auto gatherAndKick = [&](auto driftTag) {
+      constexpr bool Drift = decltype(driftTag)::value;
+      for (int i = r0; i < r1; ++i) {
+        Vec3 F = force[i], Tq{};
+        if constexpr (Rot) Tq = torque[i];
+        const double ai = gp.radiusOf<U>(i);
+        for (int q = revOff[i]; q < revOff[i + 1]; ++q) {
+          const int slot = revSlots[q];
+          F -= crossF[slot];
+          if constexpr (PF) Tq -= ai * crossT[slot];
+        }
+        if (i < nMob) {
+          vel[i] += (half * gp.invMassOf<U>(i)) * F;
+          if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * Tq;
+          if constexpr (Drift) halfKickAndDrift(i, F, Tq, mdNear);
+        }
+        force[i] = F;
+        if constexpr (Rot) torque[i] = Tq;
+      }
+    };
+    bool drifted = false;  // this step's half kick and drift were done with the last kick
     for (;;) {
       if (!atForces) {
         if (k == maxSteps) break;
-        double mdNear = 0;
-        for (int i = m0; i < m1; ++i) {
-          vel[i] += (half * gp.invMassOf<U>(i)) * force[i];
-          pos[i] += dt * vel[i];
-          if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * torque[i];
-          mdNear = std::max(mdNear, norm2(pos[i] - nearBuiltAt[i]));
+        if (!drifted) {
+          mdNear = 0;
+          for (int i = m0; i < m1; ++i) halfKickAndDrift(i, force[i], Rot ? torque[i] : Vec3{}, mdNear);
         }
         threadMax[tid * kPad] = mdNear;
         t += dt;
@@ -451,24 +481,13 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         if constexpr (Rot) torque[i] = Tq;
       }
       sc.lap(s.times.walls);
-      for (int i = r0; i < r1; ++i) {
-        Vec3 F = force[i], Tq{};
-        if constexpr (Rot) Tq = torque[i];
-        const double ai = gp.radiusOf<U>(i);
-        for (int q = revOff[i]; q < revOff[i + 1]; ++q) {
-          const int slot = revSlots[q];
-          F -= crossF[slot];
-          if constexpr (PF) Tq -= ai * crossT[slot];
-        }
-        if (i < nMob) {
-          vel[i] += (half * gp.invMassOf<U>(i)) * F;
-          if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * Tq;
-        }
-        force[i] = F;
-        if constexpr (Rot) torque[i] = Tq;
-      }
-      sc.lap(s.times.kick);
       ++k;
+      // Not after the region's last step: the caller reads its velocities and forces.
+      drifted = k < maxSteps;
+      mdNear = 0;
+      if (drifted) gatherAndKick(std::true_type{});
+      else gatherAndKick(std::false_type{});
+      sc.lap(s.times.kick);
     }
     if (tid == 0) {
       s.time = t;
