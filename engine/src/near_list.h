@@ -4,8 +4,9 @@
 // at rest more than half the list's pairs are a skin apart and never touch, and testing them
 // every step, an unpredictable branch each, cost more than the touching pairs' forces.
 //
-// The near entries of a particle are a subsequence of its list entries, in list order, stored
-// in the particle's own slots of the list (so each thread builds those of its own particles).
+// The near entries of a block's particles are a subsequence of their list entries, in list
+// order, stored from the block's first slot of the list on, one particle after the other (so
+// each thread builds those of its own blocks, and a block's near entries are contiguous).
 // A pair that is not near cannot touch before the next near build, so the step would only
 // clear its spring and cross slot, every step: the build clears them once. The forces, their
 // sums and their order are therefore those of the full list, bit for bit.
@@ -18,11 +19,14 @@ namespace silodem {
 
 struct NearEntry {
   int32_t entry;    // index in the Verlet list (its spring, its cross slot)
+  int32_t owner;    // the particle whose entry it is
   int32_t partner;  // the list's partner of that entry, kept beside it to save a dependent load
 };
 
 struct NearList {
-  std::vector<NearEntry> slots;        // sized as the Verlet list; particle i uses [off[i], end[i])
+  // Sized as the Verlet list. Particle i of a block starting at b0 uses [begin, end[i]), begin
+  // being end[i - 1], or the list's off[b0] for the block's first particle.
+  std::vector<NearEntry> slots;
   std::vector<int32_t> localEnd, end;  // per particle: end of its in-block entries, of all
   std::vector<Vec3> builtAt;           // positions at the near build
   bool dirty = true;                   // the Verlet list changed: build before the next forces

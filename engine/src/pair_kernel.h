@@ -50,18 +50,18 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1) {
   const Vec3* __restrict pos = kd.pos;
   NearEntry* __restrict near = kd.near;
   const GrainProperties gp = kd.grains;
+  int q = b0 < b1 ? off[b0] : 0;
   for (int i = b0; i < b1; ++i) {
     const Vec3 ri = pos[i];
     const double ai = gp.radiusOf<U>(i);
     const int split = kd.crossBegin[i], eEnd = off[i + 1];
     Vec3* __restrict cf = kd.crossF + (kd.crossSlot[i] - split);
     Vec3* __restrict ct = PF ? kd.crossT + (kd.crossSlot[i] - split) : nullptr;
-    int q = off[i];
     auto keep = [&](int e) {
       const int j = partner[e];
       const double cut = ai + gp.radiusOf<U>(j) + kd.nearSkin;
       if (norm2(ri - pos[j]) < cut * cut) {
-        near[q++] = {e, j};
+        near[q++] = {e, i, j};
         return true;
       }
       if constexpr (PF) shear[e] = {};
@@ -128,46 +128,42 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
     alignas(64) double tx[kBatch], ty[kBatch], tz[kBatch];  // n x F_t
     bool touch[kBatch];
   } ln;
-  // Cursors: grain and near slot where pass A and pass C go on; the sums of C's grain.
-  int ia = b0, ta = b0 < b1 ? off[b0] : 0, ic = ia, tc = ta;
+  // The block's near entries are [off[b0], qEnd); pass A goes on at qa; pass C at grain ic,
+  // near slot tc, with the sums of that grain so far.
+  const int qBegin = b0 < b1 ? off[b0] : 0, qEnd = b0 < b1 ? nearEnd[b1 - 1] : 0;
+  int qa = qBegin, ic = b0, tc = qBegin;
   Vec3 Fi{}, Ti{};
   while (ic < b1) {
     // A. Gather the next kBatch near entries (fewer at the block's end).
-    int n = 0;
-    while (ia < b1 && n < kBatch) {
-      if (ta == nearEnd[ia]) {
-        if (++ia < b1) ta = off[ia];
-        continue;
+    const int n = std::min(kBatch, qEnd - qa);
+    for (int l = 0; l < n; ++l) {
+      // One entry at a time (the empty statement keeps the compiler from it): in lanes, the
+      // scattered loads would be gathers, which cost more here.
+      asm volatile("");
+      const NearEntry ne = near[qa + l];
+      const int e = ne.entry, i = ne.owner, j = ne.partner;
+      const Vec3 d = pos[i] - pos[j];
+      const double r2 = norm2(d);
+      const double ai = gp.radiusOf<U>(i), aj = gp.radiusOf<U>(j);
+      const double rs = U ? rsU : ai + aj;
+      ln.dx[l] = d.x; ln.dy[l] = d.y; ln.dz[l] = d.z;
+      ln.r2[l] = r2;
+      ln.rs[l] = rs;
+      ln.touch[l] = r2 < rs * rs;
+      const Vec3 v = vel[i] - vel[j];
+      ln.vx[l] = v.x; ln.vy[l] = v.y; ln.vz[l] = v.z;
+      if constexpr (PF) {
+        const Vec3 w = ai * omega[i] + aj * omega[j];
+        ln.wx[l] = w.x; ln.wy[l] = w.y; ln.wz[l] = w.z;
+        const Vec3 sh = shear[e];
+        ln.sx[l] = sh.x; ln.sy[l] = sh.y; ln.sz[l] = sh.z;
       }
-      const Vec3 ri = pos[ia], vi = vel[ia];
-      const double ai = gp.radiusOf<U>(ia);
-      const double imi = gp.invMassOf<U>(ia);
-      const int tEnd = std::min(nearEnd[ia], ta + (kBatch - n));
-      for (; ta < tEnd; ++ta, ++n) {
-        const NearEntry ne = near[ta];
-        const int e = ne.entry, j = ne.partner;
-        const Vec3 d = ri - pos[j];
-        const double r2 = norm2(d);
-        const double aj = gp.radiusOf<U>(j);
-        const double rs = U ? rsU : ai + aj;
-        ln.dx[n] = d.x; ln.dy[n] = d.y; ln.dz[n] = d.z;
-        ln.r2[n] = r2;
-        ln.rs[n] = rs;
-        ln.touch[n] = r2 < rs * rs;
-        const Vec3 v = vi - vel[j];
-        ln.vx[n] = v.x; ln.vy[n] = v.y; ln.vz[n] = v.z;
-        if constexpr (PF) {
-          const Vec3 w = ai * omega[ia] + aj * omega[j];
-          ln.wx[n] = w.x; ln.wy[n] = w.y; ln.wz[n] = w.z;
-          const Vec3 sh = shear[e];
-          ln.sx[n] = sh.x; ln.sy[n] = sh.y; ln.sz[n] = sh.z;
-        }
-        double meff;
-        if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
-        else meff = 1.0 / (imi + gp.invMass[j]);
-        ln.meff[n] = meff;
-      }
+      double meff;
+      if constexpr (U) meff = j < nMob ? meffMobile : meffBase;
+      else meff = 1.0 / (gp.invMassOf<U>(i) + gp.invMass[j]);
+      ln.meff[l] = meff;
     }
+    qa += n;
     // B. The contact law, lane by lane (a lane that does not touch is computed and dropped).
 // no pragma
     for (int l = 0; l < n; ++l) {
@@ -196,7 +192,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
         if constexpr (Rot) torque[ic] += Ti;
         Fi = {};
         Ti = {};
-        if (++ic < b1) tc = off[ic];
+        ++ic;
         continue;
       }
       if (q == n) break;
