@@ -15,6 +15,7 @@
 #include "near_list.h"
 #include "neighbor_list.h"
 #include "pair_kernel.h"
+#include "side_wall_kernel.h"
 #include "spatial_order.h"
 #include "stage_clock.h"
 #include "team_chooser.h"
@@ -111,6 +112,8 @@ struct Simulation::Impl {
   static RunResult runSteps(Impl& s, int64_t maxSteps, bool startAtForces);
   template <NormalLaw L, bool PF, bool WF, bool Update>
   void wallContacts(int i, uint8_t near, double vWall, Vec3& F, Vec3& T, ContactRecord* rec, int* nrec);
+  template <NormalLaw L, bool WF, bool Update>
+  void floorContact(int i, uint8_t near, Vec3& F, Vec3& T, ContactRecord* rec, int* nrec);
   double wallVelocity() const { return program.velocity(time - programStart); }
   bool check(NumericalError* err) const;
   double maxOverlap() const;
@@ -269,10 +272,7 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
   const double a = p.radius[i];
   const double m = p.mass[i];
   // Only a real step records the wall forces for observe(); an evaluation (contacts()) reads.
-  if constexpr (Update) {
-    side.fz[i] = 0;
-    floor.fz[i] = 0;
-  }
+  if constexpr (Update) side.fz[i] = 0;
   const double R = side.radius;
   if (side.present() && (near & kNearSide)) {
     const double rho2 = r.x * r.x + r.y * r.y;
@@ -295,7 +295,17 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
       side.springs[i] = {};
     }
   }
+  floorContact<L, WF, Update>(i, near, F, T, rec, nrec);
+}
+
+template <NormalLaw L, bool WF, bool Update>
+inline void Simulation::Impl::floorContact(int i, uint8_t near, Vec3& F, Vec3& T, ContactRecord* rec,
+                                           int* nrec) {
+  if constexpr (Update) floor.fz[i] = 0;
   if (floor.present() && (near & kNearFloor)) {
+    const Vec3 r = p.pos[i], v = p.vel[i], w = p.omega[i];
+    const double a = p.radius[i];
+    const double m = p.mass[i];
     const double h = r.z - floor.z;
     if (h < a) {
       const Vec3 n{0, 0, 1};
@@ -376,6 +386,10 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
                           PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque,
                           s.near.slots.data(), s.near.localEnd.data(), s.near.end.data(), s.near.builtAt.data(),
                           nearSkin, gp, g, mu, lc};
+  const SideWallKernelData wd{cand,         wallFlags,     pos,    vel,  omega, p.radius.data(),
+                              p.mass.data(), force,         torque, WF ? s.side.springs.data() : nullptr,
+                              s.side.fz.data(), s.side.present(), kNearSide, s.side.radius,
+                              s.cfg.contact.mu_wall, lc};
   auto pairBlock = [&kd](int b0, int b1) { pairForces<L, PF, Rot, U>(kd, b0, b1); };
   auto nearBlock = [&kd](int b0, int b1) { buildNearEntries<PF, U>(kd, b0, b1); };
 
@@ -473,13 +487,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       for (int b = bFirst; b < bLast; ++b) pairBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
       sync();
       sc.lap(s.times.pairForces);
-      for (int c = c0; c < c1; ++c) {
-        const int i = cand[c];
-        Vec3 F = force[i], Tq = torque[i];
-        s.wallContacts<L, PF, WF, true>(i, wallFlags[i], vWall, F, Tq, nullptr, nullptr);
-        force[i] = F;
-        if constexpr (Rot) torque[i] = Tq;
-      }
+      sideWallForces<L, WF, Rot>(wd, c0, c1, vWall, [&s](int i, uint8_t flags, Vec3& F, Vec3& Tq) {
+        s.floorContact<L, WF, true>(i, flags, F, Tq, nullptr, nullptr);
+      });
       sc.lap(s.times.walls);
       ++k;
       // Not after the region's last step: the caller reads its velocities and forces.
