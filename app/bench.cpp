@@ -50,9 +50,14 @@ int runBench(const BenchOptions& o) {
       // for the others at the stage's end.
       const StageTimings& st = tm.stages;
       const double us = 1e6 / static_cast<double>(std::max<int64_t>(1, st.steps));
-      const nlohmann::json stages = {{"drift", st.drift * us},          {"list_build", st.rebuild * us},
-                                     {"near_build", st.nearBuild * us},   {"pair_forces", st.pairForces * us},
-                                     {"walls", st.walls * us},            {"gather_and_kick", st.kick * us},
+      // The drift rides with the kick before it (simulation.cpp), so "drift_and_move_check" is
+      // a region's first drift and each step's wait for the largest move.
+      const nlohmann::json stages = {{"drift_and_move_check", st.drift * us},
+                                     {"list_build", st.rebuild * us},
+                                     {"near_build", st.nearBuild * us},
+                                     {"pair_forces", st.pairForces * us},
+                                     {"walls", st.walls * us},
+                                     {"gather_kick_and_drift", st.kick * us},
                                      {"checks", st.checks * us}};
       if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
@@ -61,8 +66,8 @@ int runBench(const BenchOptions& o) {
                     cs.name, pk.state.particles.size(), cs.radius, t, o.steps, SceneConfig{}.skin, tm.rate,
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
                     tm.contactsPerParticle, perGrain, tm.activeThreads, tm.activeThreads == 1 ? "" : "s");
-        std::printf("      us a step: drift %.1f, list build %.1f, near build %.1f (%lld), pair forces %.1f, "
-                    "walls %.1f, gather+kick %.1f, checks %.1f\n", st.drift * us, st.rebuild * us,
+        std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld), pair forces %.1f, "
+                    "walls %.1f, gather+kick+drift %.1f, checks %.1f\n", st.drift * us, st.rebuild * us,
                     st.nearBuild * us, static_cast<long long>(st.nearBuilds), st.pairForces * us, st.walls * us,
                     st.kick * us, st.checks * us);
       }

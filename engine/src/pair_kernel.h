@@ -165,7 +165,6 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
     }
     qa += n;
     // B. The contact law, lane by lane (a lane that does not touch is computed and dropped).
-// no pragma
     for (int l = 0; l < n; ++l) {
       const Vec3 d{ln.dx[l], ln.dy[l], ln.dz[l]};
       const double r = std::sqrt(ln.r2[l]);

@@ -399,7 +399,6 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     s.blocks.range(tid, T, r0, r1);
     const int m0 = std::min(r0, nMob), m1 = std::min(r1, nMob);
     const int bFirst = tid * ForceBlocks::kBlocks / T, bLast = (tid + 1) * ForceBlocks::kBlocks / T;
-    const int c0 = s.candStart[bFirst], c1 = s.candStart[bLast];
     // Every thread keeps the same clock and counter (the same operations on the same values).
     double t = s.time;
     int64_t stepsDone = s.steps;
@@ -487,9 +486,12 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       for (int b = bFirst; b < bLast; ++b) pairBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
       sync();
       sc.lap(s.times.pairForces);
-      sideWallForces<L, WF, Rot>(wd, c0, c1, vWall, [&s](int i, uint8_t flags, Vec3& F, Vec3& Tq) {
-        s.floorContact<L, WF, true>(i, flags, F, Tq, nullptr, nullptr);
-      });
+      // Block by block, so that a candidate's lane does not depend on the team.
+      for (int b = bFirst; b < bLast; ++b)
+        sideWallForces<L, WF, Rot>(wd, s.candStart[b], s.candStart[b + 1], vWall,
+                                   [&s](int i, uint8_t flags, Vec3& F, Vec3& Tq) {
+                                     s.floorContact<L, WF, true>(i, flags, F, Tq, nullptr, nullptr);
+                                   });
       sc.lap(s.times.walls);
       ++k;
       // Not after the region's last step: the caller reads its velocities and forces.
