@@ -62,15 +62,19 @@ TEST(ExtraWork, ImmobilePairsAreOnlyListedWhenAskedFor) {
 namespace {
 
 // A frictional column of 300 alike grains poured for 12,000 steps (stage timings on).
-Simulation frictionalPour(const EngineAids::ExtraWork& extra, uint64_t seed) {
+Simulation frictionalPour(const EngineAids& aids, uint64_t seed) {
   SceneConfig c;
   c.cylinderRadius = 4;
-  EngineAids aids;
-  aids.extraWork = extra;
   Simulation sim = studies::baseAndColumn(c, 300, seed, 3.0, 1.1, aids);
   sim.setStageTiming(true);
   EXPECT_TRUE(sim.step(12000));
   return sim;
+}
+
+Simulation frictionalPour(const EngineAids::ExtraWork& extra, uint64_t seed) {
+  EngineAids aids;
+  aids.extraWork = extra;
+  return frictionalPour(aids, seed);
 }
 
 void expectSameTrajectory(const Simulation& lean, const Simulation& full) {
@@ -86,7 +90,7 @@ void expectSameTrajectory(const Simulation& lean, const Simulation& full) {
 TEST(ExtraWork, ConstantsForAlikeGrainsChangeNothing) {
   EngineAids::ExtraWork perGrain;
   perGrain.perGrainProperties = true;
-  expectSameTrajectory(frictionalPour({}, 7), frictionalPour(perGrain, 7));
+  expectSameTrajectory(frictionalPour(EngineAids::ExtraWork{}, 7), frictionalPour(perGrain, 7));
 }
 
 // Each step tests only the listed pairs within the second skin (near_list.h); testing every
@@ -95,10 +99,24 @@ TEST(ExtraWork, ConstantsForAlikeGrainsChangeNothing) {
 TEST(ExtraWork, TestingOnlyNearPairsChangesNothing) {
   EngineAids::ExtraWork farPairs;
   farPairs.farPairs = true;
-  const Simulation lean = frictionalPour({}, 5);
+  const Simulation lean = frictionalPour(EngineAids::ExtraWork{}, 5);
   expectSameTrajectory(lean, frictionalPour(farPairs, 5));
   // Between the list builds (and the renumberings every 1,000 steps) the near entries were
   // rebuilt on their own: the second skin was in play.
   const StageTimings t = lean.stageTimings();
   EXPECT_GT(t.nearBuilds, t.rebuilds + 12000 / 1000 + 10);
+}
+
+// The pair and side-wall kernels take their entries in chunks, the contact law in vector lanes
+// with a scalar remainder (pair_kernel.h). Chunks of one entry (no lanes at all) and of seven
+// (chunk ends inside a grain's entries, short remainders) give the bits of the full chunks: an
+// entry's forces do not depend on where it falls.
+TEST(ExtraWork, LaneChunksChangeNothing) {
+  const Simulation full = frictionalPour(EngineAids{}, 9);
+  for (int chunk : {1, 7}) {
+    EngineAids aids;
+    aids.laneChunk = chunk;
+    SCOPED_TRACE(chunk);
+    expectSameTrajectory(full, frictionalPour(aids, 9));
+  }
 }

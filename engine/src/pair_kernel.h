@@ -16,6 +16,9 @@
 
 namespace silodem {
 
+// Entries a chunk of the lane passes: their arrays (24 of them) stay in the L1 cache.
+inline constexpr int kLaneChunk = 128;
+
 struct PairKernelData {
   const int32_t* off;
   const int32_t* partner;
@@ -34,6 +37,7 @@ struct PairKernelData {
   int32_t* nearEnd;
   Vec3* nearBuiltAt;
   double nearSkin;
+  int laneChunk;  // entries a chunk of the lane passes, 1 to kLaneChunk
   GrainProperties grains;
   Vec3 g;
   double mu;
@@ -80,7 +84,8 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1) {
 }
 
 // PF: pair friction; Rot: torques kept; U: grain properties are the constants.
-// The block's grains go in chunks of at most kBatch near entries, each in three passes:
+// The block's near entries go in chunks of kLaneChunk (fewer at the block's end, or when
+// EngineAids::laneChunk says so), each in three passes:
 //   A. gather, entry by entry: the separation, the relative velocity, the spring;
 //   B. the contact law over the chunk's entries, each independent of the others, so the
 //      processor overlaps them (and the compiler may run them in vector lanes);
@@ -89,7 +94,8 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1) {
 // terms and their order: the bits are those of a single pass over the entries.
 template <NormalLaw L, bool PF, bool Rot, bool U>
 inline void pairForces(const PairKernelData& kd, int b0, int b1) {
-  constexpr int kBatch = 128;
+  constexpr int kBatch = kLaneChunk;
+  const int chunk = kd.laneChunk;
   const int32_t* __restrict off = kd.off;
   Vec3* __restrict shear = kd.shear;
   const int32_t* __restrict crossBegin = kd.crossBegin;
@@ -134,8 +140,8 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
   int qa = qBegin, ic = b0, tc = qBegin;
   Vec3 Fi{}, Ti{};
   while (ic < b1) {
-    // A. Gather the next kBatch near entries (fewer at the block's end).
-    const int n = std::min(kBatch, qEnd - qa);
+    // A. Gather the chunk's near entries.
+    const int n = std::min(chunk, qEnd - qa);
     for (int l = 0; l < n; ++l) {
       // One entry at a time (the empty statement keeps the compiler from it): in lanes, the
       // scattered loads would be gathers, which cost more here.

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "contact_law.h"
+#include "pair_kernel.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -27,13 +28,14 @@ struct SideWallKernelData {
   bool present;   // a side wall exists
   uint8_t sideFlag;
   double R, mu;
+  int laneChunk;  // candidates a chunk, 1 to kLaneChunk (pair_kernel.h)
   LawConstants lc;
 };
 
 // WF: wall friction; Rot: torques kept. floor(i, flags, F, T) adds the floor's force.
 template <NormalLaw L, bool WF, bool Rot, typename Floor>
 inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double vWall, Floor&& floor) {
-  constexpr int kBatch = 128;
+  constexpr int kBatch = kLaneChunk;
   const int32_t* __restrict cand = kd.cand;
   const Vec3* __restrict pos = kd.pos;
   const Vec3* __restrict vel = kd.vel;
@@ -54,8 +56,8 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
     alignas(64) double tx[kBatch], ty[kBatch], tz[kBatch];  // n x F_t
     bool on[kBatch], touch[kBatch];
   } ln;
-  for (int cb = c0; cb < c1; cb += kBatch) {
-    const int n = std::min(kBatch, c1 - cb);
+  for (int cb = c0; cb < c1; cb += kd.laneChunk) {
+    const int n = std::min(kd.laneChunk, c1 - cb);
     for (int l = 0; l < n; ++l) {
       asm volatile("");  // one at a time: in lanes these loads would be gathers (pair_kernel.h)
       const int i = cand[cb + l];

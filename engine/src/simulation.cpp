@@ -359,6 +359,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const double listSlack = 0.5 * (s.cfg.skin - nearSkin);
   const double listHalf2 = (1 - 1e-9) * listSlack * listSlack;
   const bool forced = s.aids.rebuildEveryStep;
+  const int laneChunk = s.aids.laneChunk > 0 ? std::min(s.aids.laneChunk, kLaneChunk) : kLaneChunk;
   const Vec3 g = s.cfg.gravity;
   const double mu = s.cfg.contact.mu;
   const LawConstants lc = s.lc;
@@ -385,11 +386,11 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
                           s.blocks.crossBegin.data(), s.blocks.crossSlot.data(), s.blocks.crossF.data(),
                           PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque,
                           s.near.slots.data(), s.near.localEnd.data(), s.near.end.data(), s.near.builtAt.data(),
-                          nearSkin, gp, g, mu, lc};
+                          nearSkin, laneChunk, gp, g, mu, lc};
   const SideWallKernelData wd{cand,         wallFlags,     pos,    vel,  omega, p.radius.data(),
                               p.mass.data(), force,         torque, WF ? s.side.springs.data() : nullptr,
                               s.side.fz.data(), s.side.present(), kNearSide, s.side.radius,
-                              s.cfg.contact.mu_wall, lc};
+                              s.cfg.contact.mu_wall, laneChunk, lc};
   auto pairBlock = [&kd](int b0, int b1) { pairForces<L, PF, Rot, U>(kd, b0, b1); };
   auto nearBlock = [&kd](int b0, int b1) { buildNearEntries<PF, U>(kd, b0, b1); };
 

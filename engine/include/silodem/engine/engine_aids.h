@@ -6,6 +6,9 @@ namespace silodem {
 
 struct EngineAids {
   bool rebuildEveryStep = false;  // rebuild the neighbour list every step: the skin must not matter
+  // At most this many entries a chunk in the kernels' lane passes (pair_kernel.h; 0: their own
+  // 128): the bits must not depend on where an entry falls, in vector lanes or not.
+  int laneChunk = 0;
   // Work the scene does not need (`silodem bench --savings`), done anyway to measure what
   // skipping it saves.
   struct ExtraWork {
