@@ -1,6 +1,10 @@
 // The choice of team size from chunk timings (engine/src/team_chooser.h), on made-up timings.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "team_chooser.h"
 
 using silodem::TeamChooser;
@@ -19,6 +23,41 @@ double runChunks(TeamChooser& c, int chunks, Cost perStep) {
     c.record(team, steps, 1e-4 * steps * perStep(team));
   }
   return static_cast<double>(onOne) / chunks;
+}
+
+// 50,000 steps beside a busy process that makes a two-thread step `twoThreadCost` times one
+// thread's. With `cut`, as the step runs them (Simulation::step): steps on trial go two at a
+// time and stop once they pass cutoff(). Returns the cost a step in one-thread steps.
+double busyRunCost(TeamChooser& c, double twoThreadCost, bool cut, int* cuts) {
+  double units = 0;
+  int64_t total = 0;
+  while (total < 50000) {
+    int64_t steps = 200;
+    const int team = c.next(&steps);
+    const double perStep = team == 2 ? twoThreadCost : 1.0;
+    const double cutoff = cut ? c.cutoff() : std::numeric_limits<double>::infinity();
+    int64_t done = 0;
+    double seconds = 0;
+    bool stopped = false;
+    while (done < steps) {
+      const int64_t slice = std::min<int64_t>(std::isfinite(cutoff) ? 2 : steps, steps - done);
+      done += slice;
+      seconds += 1e-4 * slice * perStep;
+      if (seconds > cutoff && done < steps) {
+        stopped = true;
+        break;
+      }
+    }
+    units += done * perStep;
+    total += done;
+    if (stopped) {
+      ++*cuts;
+      c.abandon();
+    } else {
+      c.record(team, steps, seconds);
+    }
+  }
+  return units / static_cast<double>(total);
 }
 
 }  // namespace
@@ -43,24 +82,15 @@ TEST(TeamChooser, BusyMachineMovesToOneThreadAndBack) {
 }
 
 // The "never slower than one thread" on a busy machine: 50,000 steps (a run of about
-// 15 s at 3,000 grains) cost at most 2 % more than one thread alone. The first stretch and the
-// first probe are 50 steps each, and lost probes back off eightfold: the wrong team runs
+// 15 s at 3,000 grains) cost at most 2 % more than one thread alone. The start compares 50
+// steps on one thread with 50 on two, and lost probes back off eightfold: the wrong team runs
 // 50 steps at the start and two 50-step probes later, 150 steps at six times the cost.
 TEST(TeamChooser, BusyMachineFromTheStartCostsUnderTwoPercent) {
   TeamChooser c;
   c.reset(2, true);
-  double units = 0;
-  int64_t total = 0;
-  while (total < 50000) {
-    int64_t steps = 200;
-    const int team = c.next(&steps);
-    const double perStep = team == 2 ? 6.0 : 1.0;
-    units += steps * perStep;
-    total += steps;
-    c.record(team, steps, 1e-4 * steps * perStep);
-  }
+  int cuts = 0;
+  EXPECT_LT(busyRunCost(c, 6.0, false, &cuts), 1.02);
   EXPECT_EQ(c.active(), 1);
-  EXPECT_LT(units / static_cast<double>(total), 1.02);
 }
 
 TEST(TeamChooser, SmallGainsOrShortChunksDoNotSwitch) {
@@ -99,4 +129,48 @@ TEST(TeamChooser, LongChunksStillProbeEveryHalfMinute) {
   EXPECT_EQ(c.active(), 2);
   EXPECT_GE(probes, 35);  // one at least every 15 chunks (30 s)
   EXPECT_LE(probes, 50);
+}
+
+// The same with trials cut short, beside a process that makes a two-thread step 40 times
+// slower (a barrier waits out the other process's time slice): 50,000 steps still cost under
+// 1 % more than one thread alone, since no trial runs on past what one thread would need.
+TEST(TeamChooser, TrialsStopOnceLostOnAVeryBusyMachine) {
+  TeamChooser c;
+  c.reset(2, true);
+  int cuts = 0;
+  EXPECT_LT(busyRunCost(c, 40.0, true, &cuts), 1.01);
+  EXPECT_EQ(c.active(), 1);
+  EXPECT_GE(cuts, 2);  // the start's two-thread stretch and at least one probe
+}
+
+// An idle machine: the start keeps all threads (no trial is cut), and so do the probes.
+TEST(TeamChooser, IdleMachineCutsNothing) {
+  TeamChooser c;
+  c.reset(2, true);
+  for (int k = 0; k < 500; ++k) {
+    int64_t steps = 200;
+    const int team = c.next(&steps);
+    const double seconds = 1e-4 * steps * (team == 2 ? 0.55 : 1.0);
+    // The two-thread start stays well inside its cutoff; a one-thread probe may pass its
+    // own (it loses), which the step would cut.
+    if (team == 2) EXPECT_LT(seconds, c.cutoff());
+    c.record(team, steps, seconds);
+  }
+  EXPECT_EQ(c.active(), 2);
+}
+
+// Two threads beside a busy process: most chunks run at one thread's speed or a little better,
+// every fifth stalls for time slices (six times longer). Over time two threads cost 1.8 times
+// one thread's; the chooser judges the team by its mean since the last probe, stalls included,
+// and runs on one thread nearly throughout, lucky fast probes of two threads notwithstanding.
+TEST(TeamChooser, StallingTwoThreadsLoseOnTheirMean) {
+  TeamChooser c;
+  c.reset(2, true);
+  int calls = 0;
+  const double onOne = runChunks(c, 3000, [&calls](int team) {
+    if (team == 1) return 1.0;
+    return ++calls % 5 == 0 ? 6.0 : 0.5;
+  });
+  EXPECT_EQ(c.active(), 1);
+  EXPECT_GT(onOne, 0.9);
 }

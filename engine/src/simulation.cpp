@@ -632,6 +632,7 @@ bool Simulation::step(int64_t n, NumericalError* error) {
     s.rebuild(true, true);
   }
   constexpr int64_t kCheckEvery = 200;
+  constexpr int64_t kTrialSlice = 2;  // steps: a wrong team's slice costs a few time slices
   s.pubStale = true;
   int64_t k = 0;
   while (k < n) {
@@ -640,11 +641,15 @@ bool Simulation::step(int64_t n, NumericalError* error) {
     for (int64_t done = 0; done < chunk;) {
       int64_t part = chunk - done;
       s.team = s.teams.next(&part);
+      // Steps on trial run a few at a time, to stop them once they have lost (TeamChooser).
+      const double cutoff = s.teams.cutoff();
+      const int64_t slice = std::isfinite(cutoff) ? kTrialSlice : part;
       double stepping = 0;
-      bool atForces = false;
-      for (int64_t partDone = 0; partDone < part;) {
+      bool atForces = false, cut = false;
+      int64_t partDone = 0;
+      while (partDone < part) {
         const auto t0 = std::chrono::steady_clock::now();
-        const Impl::RunResult r = s.runFn(s, part - partDone, atForces);
+        const Impl::RunResult r = s.runFn(s, std::min(part - partDone, slice), atForces);
         stepping += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         partDone += r.completed;
         atForces = r.needRebuild;
@@ -653,10 +658,14 @@ bool Simulation::step(int64_t n, NumericalError* error) {
           s.rebuild(Impl::reorderDue(s.steps), r.moved);
           sc.lap(s.times.rebuild);
           ++s.times.rebuilds;
+        } else if (stepping > cutoff && partDone < part) {
+          cut = true;  // between two whole steps: the rest of the chunk goes on another team
+          break;
         }
       }
-      s.teams.record(s.team, part, stepping);
-      done += part;
+      if (cut) s.teams.abandon();
+      else s.teams.record(s.team, part, stepping);
+      done += partDone;
     }
     k += chunk;
     if (s.timing) s.times.steps += chunk;

@@ -1,24 +1,31 @@
 #pragma once
 // How many of the allowed threads step the scene. Two threads in lock-step (two barriers a
 // step) lose badly when another process holds a core: a thread that is descheduled stalls
-// the other at every barrier. Since any thread count gives bit-identical results, the team can
-// change at any time, so it is chosen by measurement: the step keeps timing its chunks, now
-// and then runs a short probe (kProbeSteps) on the other team size (all allowed threads, or
-// one), and switches when that is clearly faster. The first stretch is as short as a probe
-// and the first probe follows it, so a busy machine costs the wrong team one probe's length
-// (100 steps), not whole chunks; then at least every kMaxProbeSeconds of stepping, so that a
-// large scene, whose chunks take long, does not stay for minutes on the wrong team after the
-// load has changed; each probe that loses makes the next eight times rarer (down to one in
-// kMaxProbeEvery chunks: a fraction of a percent of the steps), a probe that wins resets the
-// interval.
+// the other at every barrier, for a scheduler's time slice each time. Since any thread count
+// gives bit-identical results, the team can change at any time, so it is chosen by
+// measurement: the step keeps timing its chunks, now and then runs a short probe (kProbeSteps)
+// on the other team size (all allowed threads, or one), and switches when that is clearly
+// faster. The start is a comparison of its own: kProbeSteps on one thread as the yardstick,
+// then kProbeSteps on all of them, which stay unless clearly slower. Steps on trial (the
+// start's and a probe's) are stopped as soon as they have lost whatever the rest would take
+// (`cutoff`), so on a busy machine the wrong team costs about a probe's length of one thread's
+// time, not the many times more that its own steps would take. A trial can also win by luck,
+// in a window where the other process is not running, so a team that wins one is on
+// probation: the team it replaced comes back at the first chunk where the winner's mean over
+// whole chunks (stalls included) no longer keeps it. Probes come at least every
+// kMaxProbeSeconds of stepping, so that a large scene, whose chunks take long, does not stay
+// for minutes on the wrong team after the load has changed; each probe that loses makes the
+// next eight times rarer (down to one in kMaxProbeEvery chunks: a fraction of a percent of the
+// steps), a probe that wins resets the interval.
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 namespace silodem {
 
 class TeamChooser {
  public:
-  static constexpr int kFirstProbe = 1, kMinProbeEvery = 4, kMaxProbeEvery = 1024;  // chunks (of up to 200 steps)
+  static constexpr int kMinProbeEvery = 4, kMaxProbeEvery = 1024;  // chunks (of up to 200 steps)
   static constexpr int64_t kMinChunk = 40;    // steps; shorter chunks time too noisily
   static constexpr int64_t kProbeSteps = 50;  // steps a probe runs
   static constexpr double kSwitchBelow = 0.9;  // the other team must take < 90 % of the time
@@ -29,50 +36,139 @@ class TeamChooser {
     adaptive_ = adaptive;
     active_ = allowed_;
     perStep_ = 0;
-    sinceProbe_ = 0;
-    secondsSinceProbe_ = 0;
-    probeEvery_ = kFirstProbe;
-    probing_ = false;
+    onePerStep_ = 0;
+    restartWindow();
+    probeEvery_ = kMinProbeEvery;
+    trial_ = Trial::None;
+    onProbation_ = false;
   }
   // The team for the next `*steps` steps (the rest of a chunk); a probe shortens *steps.
   int next(int64_t* steps) {
-    if (adaptive_ && allowed_ > 1 && perStep_ == 0) *steps = std::min(*steps, kProbeSteps);
-    probing_ = adaptive_ && allowed_ > 1 && *steps >= kMinChunk && perStep_ > 0 &&
-               (sinceProbe_ >= probeEvery_ || secondsSinceProbe_ >= kMaxProbeSeconds);
-    if (!probing_) return active_;
+    trial_ = Trial::None;
+    if (!adaptive_ || allowed_ == 1) return active_;
+    if (perStep_ == 0) {
+      // The start: one thread first, as the yardstick, then all of them against it.
+      *steps = std::min(*steps, kProbeSteps);
+      trial_ = onePerStep_ == 0 ? Trial::Yardstick : Trial::Start;
+      return trial_ == Trial::Yardstick ? 1 : allowed_;
+    }
+    if (*steps < kMinChunk || (sinceProbe_ < probeEvery_ && secondsSinceProbe_ < kMaxProbeSeconds)) return active_;
+    if (onProbation_) {
+      // A team that won a short trial has run a window of chunks with a mean that kept it
+      // (record() ends the probation at the first chunk that does not): it stays.
+      onProbation_ = false;
+      return active_;
+    }
     *steps = std::min(*steps, kProbeSteps);
+    trial_ = Trial::Probe;
     return other();
+  }
+  // Seconds after which the steps next() gave have lost their comparison whatever the rest of
+  // them takes, so the step may stop them there (`abandon`); infinite when nothing is on trial.
+  double cutoff() const {
+    const double steps = static_cast<double>(kProbeSteps);
+    if (trial_ == Trial::Start) return steps * onePerStep_ / kSwitchBelow;
+    if (trial_ == Trial::Probe) return steps * kSwitchBelow * perStep_;
+    return std::numeric_limits<double>::infinity();
   }
   // The chunk just run on `team` threads took `seconds` for `steps` steps.
   void record(int team, int64_t steps, double seconds) {
     if (steps < kMinChunk) return;
     const double perStep = seconds / static_cast<double>(steps);
-    if (probing_ && team != active_) {
-      probing_ = false;
-      sinceProbe_ = 0;
-      secondsSinceProbe_ = 0;
-      if (perStep < kSwitchBelow * perStep_) {
-        active_ = team;
-        perStep_ = perStep;
+    const Trial trial = trial_;
+    trial_ = Trial::None;
+    if (trial == Trial::Yardstick) {
+      onePerStep_ = perStep;
+      return;
+    }
+    if (trial == Trial::Start) {
+      // All threads stay unless clearly slower than one, as a probe must be clearly faster.
+      if (perStep < onePerStep_ / kSwitchBelow) {
+        replaceOnProbation(team, perStep, 1, onePerStep_, onePerStep_ / kSwitchBelow);
         probeEvery_ = kMinProbeEvery;
       } else {
-        probeEvery_ = std::min(8 * probeEvery_, kMaxProbeEvery);
+        settle(1, onePerStep_);
       }
       return;
     }
-    perStep_ = perStep_ == 0 ? perStep : 0.7 * perStep_ + 0.3 * perStep;
+    if (trial == Trial::Probe) {
+      if (perStep < kSwitchBelow * perStep_) {
+        replaceOnProbation(team, perStep, active_, perStep_, perStep_);
+      } else {
+        restartWindow();
+        lost();
+      }
+      return;
+    }
+    // The mean since the last probe, not a recent average: two threads beside a busy process
+    // run near one thread's speed for a while and then stall for a time slice, and a probe
+    // must weigh the stalls too.
     ++sinceProbe_;
     secondsSinceProbe_ += seconds;
+    stepsSinceProbe_ += steps;
+    perStep_ = secondsSinceProbe_ / static_cast<double>(stepsSinceProbe_);
+    if (onProbation_ && !(perStep_ < keepBelow_)) {
+      // The team that won a short trial does not keep up over whole chunks: the one it
+      // replaced comes back, and the next trial of this one is eight times further off, as
+      // after a lost probe.
+      onProbation_ = false;
+      active_ = replaced_;
+      perStep_ = replacedPerStep_;
+      restartWindow();
+      probeEvery_ = std::min(8 * probeEveryBefore_, kMaxProbeEvery);
+    }
+  }
+  // The steps on trial were stopped past cutoff(): they lost.
+  void abandon() {
+    const Trial trial = trial_;
+    trial_ = Trial::None;
+    if (trial == Trial::Start) settle(1, onePerStep_);
+    if (trial == Trial::Probe) {
+      restartWindow();
+      lost();
+    }
   }
   int active() const { return active_; }
 
  private:
+  enum class Trial { None, Yardstick, Start, Probe };
   int other() const { return active_ == allowed_ ? 1 : allowed_; }
+  void settle(int team, double perStep) {
+    active_ = team;
+    perStep_ = perStep;
+    restartWindow();
+    probeEvery_ = kMinProbeEvery;
+  }
+  // `team` replaces `replaced` after a short trial, until a window of chunks says otherwise:
+  // it stays if their mean is below `keepBelow` (seconds a step).
+  void replaceOnProbation(int team, double perStep, int replaced, double replacedPerStep, double keepBelow) {
+    onProbation_ = true;
+    keepBelow_ = keepBelow;
+    replaced_ = replaced;
+    replacedPerStep_ = replacedPerStep;
+    probeEveryBefore_ = probeEvery_;
+    active_ = team;
+    perStep_ = perStep;
+    restartWindow();
+    probeEvery_ = kMinProbeEvery;
+  }
+  void restartWindow() {
+    sinceProbe_ = 0;
+    secondsSinceProbe_ = 0;
+    stepsSinceProbe_ = 0;
+  }
+  void lost() { probeEvery_ = std::min(8 * probeEvery_, kMaxProbeEvery); }
   int allowed_ = 1, active_ = 1;
-  bool adaptive_ = true, probing_ = false;
-  double perStep_ = 0;  // seconds a step on the active team, smoothed
+  bool adaptive_ = true;
+  Trial trial_ = Trial::None;
+  bool onProbation_ = false;  // the active team won a short trial; its window decides
+  int replaced_ = 1, probeEveryBefore_ = kMinProbeEvery;
+  double replacedPerStep_ = 0, keepBelow_ = 0;
+  double perStep_ = 0;     // seconds a step on the active team: the mean since the last probe
+  double onePerStep_ = 0;  // seconds a step on one thread at the start
   double secondsSinceProbe_ = 0;
-  int sinceProbe_ = 0, probeEvery_ = kFirstProbe;
+  int64_t stepsSinceProbe_ = 0;
+  int sinceProbe_ = 0, probeEvery_ = kMinProbeEvery;
 };
 
 }  // namespace silodem
