@@ -26,8 +26,9 @@ double runChunks(TeamChooser& c, int chunks, Cost perStep) {
 }
 
 // 50,000 steps beside a busy process that makes a two-thread step `twoThreadCost` times one
-// thread's. With `cut`, as the step runs them (Simulation::step): steps on trial go two at a
-// time and stop once they pass cutoff(). Returns the cost a step in one-thread steps.
+// thread's. With `cut`, as the step runs them (Simulation::step): steps on trial go in slices
+// of 2, 4, 8, ... steps and stop once they pass cutoff(). Returns the cost a step in one-thread
+// steps.
 double busyRunCost(TeamChooser& c, double twoThreadCost, bool cut, int* cuts) {
   double units = 0;
   int64_t total = 0;
@@ -39,14 +40,16 @@ double busyRunCost(TeamChooser& c, double twoThreadCost, bool cut, int* cuts) {
     int64_t done = 0;
     double seconds = 0;
     bool stopped = false;
+    int64_t slice = std::isfinite(cutoff) ? 2 : steps;
     while (done < steps) {
-      const int64_t slice = std::min<int64_t>(std::isfinite(cutoff) ? 2 : steps, steps - done);
-      done += slice;
-      seconds += 1e-4 * slice * perStep;
+      const int64_t run = std::min(slice, steps - done);
+      done += run;
+      seconds += 1e-4 * run * perStep;
       if (seconds > cutoff && done < steps) {
         stopped = true;
         break;
       }
+      slice *= 2;
     }
     units += done * perStep;
     total += done;
@@ -91,6 +94,20 @@ TEST(TeamChooser, BusyMachineFromTheStartCostsUnderTwoPercent) {
   int cuts = 0;
   EXPECT_LT(busyRunCost(c, 6.0, false, &cuts), 1.02);
   EXPECT_EQ(c.active(), 1);
+}
+
+// Every call too short to time (fewer than kMinChunk steps): the start never runs, and every
+// part runs on all threads, as before any measurement.
+TEST(TeamChooser, ShortCallsFromTheStartKeepAllThreads) {
+  TeamChooser c;
+  c.reset(2, true);
+  for (int k = 0; k < 1000; ++k) {
+    int64_t steps = 10;
+    EXPECT_EQ(c.next(&steps), 2);
+    EXPECT_EQ(steps, 10);
+    c.record(2, steps, 1e-4 * steps);
+  }
+  EXPECT_EQ(c.active(), 2);
 }
 
 TEST(TeamChooser, SmallGainsOrShortChunksDoNotSwitch) {

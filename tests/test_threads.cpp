@@ -96,3 +96,35 @@ TEST(Threads, ShortTrajectoryMatchesTheStoredHash) {
   GTEST_SKIP() << "no stored trajectory hash for an engine built with '" << isa << "' (this build gives 0x"
                << std::hex << h << ")";
 }
+
+// A longer pour, on to the side wall, with and without friction (none at all; none at the
+// walls) and with either normal law, against the hashes the single-pass kernels of 8b86502
+// gave: the lane passes must round every force as they did (without friction the normal
+// force's product may fuse into the sums, with friction the Coulomb branch keeps it apart).
+TEST(Threads, LongerTrajectoriesOfEachLawMatchTheStoredHashes) {
+  struct Case {
+    const char* name;
+    double mu, muWall;
+    uint64_t hash;  // for "avx512 fma", -march=native on the 2-core AMD EPYC VM
+    NormalLaw law = NormalLaw::Hooke;
+  };
+  for (const Case& k : {Case{"frictionless", 0.0, 0.0, 0x1605bb9347638693ull},
+                       Case{"frictionless walls", 0.5, 0.0, 0xf7a9a06611a44234ull},
+                       Case{"frictional", 0.5, 0.5, 0x31a225212b6efe11ull},
+                       Case{"Hertz, frictionless", 0.0, 0.0, 0xb692be15f1c70bd1ull, NormalLaw::Hertz},
+                       Case{"Hertz, frictional", 0.5, 0.5, 0x16418403d9d8a7fdull, NormalLaw::Hertz}}) {
+    SCOPED_TRACE(k.name);
+    SceneConfig c;
+    c.cylinderRadius = 4;
+    c.threads = 2;
+    c.contact.mu = k.mu;
+    c.contact.mu_wall = k.muWall;
+    c.contact.law = k.law;
+    Simulation sim = studies::baseAndColumn(c, 400, 5);
+    sim.setWallProgram(WallProgram({{0.5, 0.0}, {1.0, 0.05}}));
+    ASSERT_TRUE(sim.step(30000));  // long enough for the grains to reach the side wall
+    const uint64_t h = stateHash(sim);
+    if (std::string(engineIsa()) != "avx512 fma") GTEST_SKIP() << "no stored hash for " << engineIsa();
+    EXPECT_EQ(h, k.hash) << std::hex << "trajectory hash 0x" << h;
+  }
+}

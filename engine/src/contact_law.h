@@ -18,9 +18,11 @@ struct ContactResult {
   Vec3 nxFt;     // n x F_t; the torque on a sphere of radius a touching here is -a * nxFt
   double fn;     // |F_n|
   double ft;     // |F_t|
-  // force = normal + tangential, rounded after each: a caller that needs its parts apart (the
-  // pair kernel's lanes, pair_kernel.h) adds them itself. Unused, they cost nothing.
+  // force = normal + tangential, rounded after each, and normal = fnSigned * n: a caller that
+  // needs the parts apart (the kernels' lanes, pair_kernel.h) combines them itself. Unused,
+  // they cost nothing.
   Vec3 normal, tangential;
+  double fnSigned;
 };
 
 // delta > 0: overlap; n: unit normal from the partner to i; vrel: relative surface velocity of
@@ -36,6 +38,7 @@ inline ContactResult contactForce(double delta, Vec3 n, Vec3 vrel, double meff, 
   r.fn = std::fabs(fnScalar);
   r.force = fnScalar * n;
   r.normal = r.force;
+  r.fnSigned = fnScalar;
   if constexpr (!Friction) {
     r.nxFt = {};
     r.ft = 0;

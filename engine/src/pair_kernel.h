@@ -132,6 +132,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
     alignas(64) double nx[kBatch], ny[kBatch], nz[kBatch];  // the normal force
     alignas(64) double fx[kBatch], fy[kBatch], fz[kBatch];  // the tangential force
     alignas(64) double tx[kBatch], ty[kBatch], tz[kBatch];  // n x F_t
+    alignas(64) double fn[kBatch], ux[kBatch], uy[kBatch], uz[kBatch];  // no friction: F_n, n
     bool touch[kBatch];
   } ln;
   // The block's near entries are [off[b0], qEnd); pass A goes on at qa; pass C at grain ic,
@@ -155,7 +156,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       ln.dx[l] = d.x; ln.dy[l] = d.y; ln.dz[l] = d.z;
       ln.r2[l] = r2;
       ln.rs[l] = rs;
-      ln.touch[l] = r2 < rs * rs;
+      ln.touch[l] = !(r2 >= rs * rs);  // a NaN distance counts as touching, as before
       const Vec3 v = vel[i] - vel[j];
       ln.vx[l] = v.x; ln.vy[l] = v.y; ln.vz[l] = v.z;
       if constexpr (PF) {
@@ -181,16 +182,29 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       Vec3 sh{};
       if constexpr (PF) sh = {ln.sx[l], ln.sy[l], ln.sz[l]};
       const ContactResult c = contactForce<L, PF, true>(ln.rs[l] - r, nrm, vrel, ln.meff[l], mu, lc, sh);
-      // The parts apart: added here, the compiler would fuse the normal force's product
-      // into the sum, which the scalar form (walls, contacts()) does not.
-      ln.nx[l] = c.normal.x; ln.ny[l] = c.normal.y; ln.nz[l] = c.normal.z;
-      ln.fx[l] = c.tangential.x; ln.fy[l] = c.tangential.y; ln.fz[l] = c.tangential.z;
+      // The force in parts, put together in pass C as one pass rounds it (laneForce).
+      if constexpr (PF) {
+        ln.nx[l] = c.normal.x; ln.ny[l] = c.normal.y; ln.nz[l] = c.normal.z;
+        ln.fx[l] = c.tangential.x; ln.fy[l] = c.tangential.y; ln.fz[l] = c.tangential.z;
+      } else {
+        ln.fn[l] = c.fnSigned;
+        ln.ux[l] = nrm.x; ln.uy[l] = nrm.y; ln.uz[l] = nrm.z;
+      }
       if constexpr (PF) {
         ln.tx[l] = c.nxFt.x; ln.ty[l] = c.nxFt.y; ln.tz[l] = c.nxFt.z;
         ln.sx[l] = sh.x; ln.sy[l] = sh.y; ln.sz[l] = sh.z;
       }
     }
     // C. The sums, in the list's order; a grain's sums are added when its entries are done.
+    // A lane's force, formed as in one pass. With friction the Coulomb branch lies between the
+    // normal force's product and its sum with the tangential force, so one pass rounds the
+    // product first; in lanes the compiler would fuse the two, so the parts are added here.
+    // Without friction one pass fuses the product into the force sums that use it; formed
+    // here, next to those sums, it is fused the same way.
+    auto laneForce = [&ln](int q) {
+      if constexpr (PF) return Vec3{ln.nx[q], ln.ny[q], ln.nz[q]} + Vec3{ln.fx[q], ln.fy[q], ln.fz[q]};
+      else return ln.fn[q] * Vec3{ln.ux[q], ln.uy[q], ln.uz[q]};
+    };
     for (int q = 0; ic < b1;) {
       if (tc == nearEnd[ic]) {
         force[ic] += Fi;
@@ -213,7 +227,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
           if constexpr (PF) shear[e] = {};
           continue;
         }
-        const Vec3 f = Vec3{ln.nx[q], ln.ny[q], ln.nz[q]} + Vec3{ln.fx[q], ln.fy[q], ln.fz[q]};
+        const Vec3 f = laneForce(q);
         Fi += f;
         force[j] -= f;
         if constexpr (PF) {
@@ -233,7 +247,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
           if constexpr (PF) ct[e] = {};
           continue;
         }
-        const Vec3 f = Vec3{ln.nx[q], ln.ny[q], ln.nz[q]} + Vec3{ln.fx[q], ln.fy[q], ln.fz[q]};
+        const Vec3 f = laneForce(q);
         Fi += f;
         cf[e] = f;
         if constexpr (PF) {

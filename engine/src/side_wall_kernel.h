@@ -1,8 +1,9 @@
 #pragma once
-// The side wall's forces on a thread's wall candidates, in the three passes of the pair kernel
+// The side wall's forces on a block's wall candidates, in the three passes of the pair kernel
 // (pair_kernel.h): gather, the contact law in lanes, then the sums grain by grain. The law and
-// every operation are those of the scalar wall contact (Simulation::Impl::wallContacts), so the
-// bits are too; the floor, which few grains touch, stays scalar (the `floor` callable).
+// every operation are those of the scalar wall contact (Simulation::Impl::wallContacts), and
+// the force is put together as it rounds it, so the bits are the same too; the floor, which
+// few grains touch, stays scalar (the `floor` callable).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -54,6 +55,7 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
     alignas(64) double nx[kBatch], ny[kBatch], nz[kBatch];  // the normal force
     alignas(64) double fx[kBatch], fy[kBatch], fz[kBatch];  // the tangential force
     alignas(64) double tx[kBatch], ty[kBatch], tz[kBatch];  // n x F_t
+    alignas(64) double fn[kBatch], ux[kBatch], uy[kBatch], uz[kBatch];  // no friction: F_n, n
     bool on[kBatch], touch[kBatch];
   } ln;
   for (int cb = c0; cb < c1; cb += kd.laneChunk) {
@@ -86,11 +88,17 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
       Vec3 s{};
       if constexpr (WF) s = {ln.sx[l], ln.sy[l], ln.sz[l]};
       const ContactResult c = contactForce<L, WF, true>(rho + a - R, nrm, vrel, ln.m[l], mu, lc, s);
-      // The parts apart, as in the pair kernel: the scalar form rounds each before the sum.
-      ln.nx[l] = c.normal.x; ln.ny[l] = c.normal.y; ln.nz[l] = c.normal.z;
-      ln.fx[l] = c.tangential.x; ln.fy[l] = c.tangential.y; ln.fz[l] = c.tangential.z;
-      ln.tx[l] = c.nxFt.x; ln.ty[l] = c.nxFt.y; ln.tz[l] = c.nxFt.z;
-      ln.sx[l] = s.x; ln.sy[l] = s.y; ln.sz[l] = s.z;
+      // The force in parts, put together in pass C as the scalar form rounds it (see the
+      // pair kernel's laneForce).
+      if constexpr (WF) {
+        ln.nx[l] = c.normal.x; ln.ny[l] = c.normal.y; ln.nz[l] = c.normal.z;
+        ln.fx[l] = c.tangential.x; ln.fy[l] = c.tangential.y; ln.fz[l] = c.tangential.z;
+        ln.tx[l] = c.nxFt.x; ln.ty[l] = c.nxFt.y; ln.tz[l] = c.nxFt.z;
+        ln.sx[l] = s.x; ln.sy[l] = s.y; ln.sz[l] = s.z;
+      } else {
+        ln.fn[l] = c.fnSigned;
+        ln.ux[l] = nrm.x; ln.uy[l] = nrm.y; ln.uz[l] = nrm.z;
+      }
     }
     for (int l = 0; l < n; ++l) {
       const int i = cand[cb + l];
@@ -98,7 +106,9 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
       if constexpr (Rot) T = torque[i];
       fz[i] = 0;
       if (ln.touch[l]) {
-        const Vec3 f = Vec3{ln.nx[l], ln.ny[l], ln.nz[l]} + Vec3{ln.fx[l], ln.fy[l], ln.fz[l]};
+        Vec3 f;
+        if constexpr (WF) f = Vec3{ln.nx[l], ln.ny[l], ln.nz[l]} + Vec3{ln.fx[l], ln.fy[l], ln.fz[l]};
+        else f = ln.fn[l] * Vec3{ln.ux[l], ln.uy[l], ln.uz[l]};
         F += f;
         if constexpr (WF) {
           T -= ln.a[l] * Vec3{ln.tx[l], ln.ty[l], ln.tz[l]};

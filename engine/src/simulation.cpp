@@ -641,9 +641,11 @@ bool Simulation::step(int64_t n, NumericalError* error) {
     for (int64_t done = 0; done < chunk;) {
       int64_t part = chunk - done;
       s.team = s.teams.next(&part);
-      // Steps on trial run a few at a time, to stop them once they have lost (TeamChooser).
+      // Steps on trial run a few at a time, to stop them once they have lost (TeamChooser):
+      // slices of kTrialSlice steps, doubling while the trial holds, so that a slow team is
+      // caught after its first slice and a fast one is not timed through many regions.
       const double cutoff = s.teams.cutoff();
-      const int64_t slice = std::isfinite(cutoff) ? kTrialSlice : part;
+      int64_t slice = std::isfinite(cutoff) ? kTrialSlice : part;
       double stepping = 0;
       bool atForces = false, cut = false;
       int64_t partDone = 0;
@@ -661,6 +663,8 @@ bool Simulation::step(int64_t n, NumericalError* error) {
         } else if (stepping > cutoff && partDone < part) {
           cut = true;  // between two whole steps: the rest of the chunk goes on another team
           break;
+        } else {
+          slice *= 2;
         }
       }
       if (cut) s.teams.abandon();

@@ -6,10 +6,10 @@
 // measurement: the step keeps timing its chunks, now and then runs a short probe (kProbeSteps)
 // on the other team size (all allowed threads, or one), and switches when that is clearly
 // faster. The start is a comparison of its own: kProbeSteps on one thread as the yardstick,
-// then kProbeSteps on all of them, which stay unless clearly slower. Steps on trial (the
-// start's and a probe's) are stopped as soon as they have lost whatever the rest would take
-// (`cutoff`), so on a busy machine the wrong team costs about a probe's length of one thread's
-// time, not the many times more that its own steps would take. A trial can also win by luck,
+// then kProbeSteps on all of them, which stay unless clearly slower. Steps on trial (all
+// threads at the start, and a probe) are stopped as soon as they have lost whatever the rest
+// would take (`cutoff`), so on a busy machine the wrong team costs about a probe's length of
+// one thread's time, not the many times more that its own steps would take. A trial can also win by luck,
 // in a window where the other process is not running, so a team that wins one is on
 // probation: the team it replaced comes back at the first chunk where the winner's mean over
 // whole chunks (stalls included) no longer keeps it. Probes come at least every
@@ -47,8 +47,11 @@ class TeamChooser {
     trial_ = Trial::None;
     if (!adaptive_ || allowed_ == 1) return active_;
     if (perStep_ == 0) {
-      // The start: one thread first, as the yardstick, then all of them against it.
+      // The start: one thread first, as the yardstick, then all of them against it. Parts too
+      // short to time run on all threads until a longer one comes.
+      if (*steps < kMinChunk) return active_;
       *steps = std::min(*steps, kProbeSteps);
+      trialSteps_ = *steps;
       trial_ = onePerStep_ == 0 ? Trial::Yardstick : Trial::Start;
       return trial_ == Trial::Yardstick ? 1 : allowed_;
     }
@@ -60,13 +63,14 @@ class TeamChooser {
       return active_;
     }
     *steps = std::min(*steps, kProbeSteps);
+    trialSteps_ = *steps;
     trial_ = Trial::Probe;
     return other();
   }
   // Seconds after which the steps next() gave have lost their comparison whatever the rest of
   // them takes, so the step may stop them there (`abandon`); infinite when nothing is on trial.
   double cutoff() const {
-    const double steps = static_cast<double>(kProbeSteps);
+    const double steps = static_cast<double>(trialSteps_);
     if (trial_ == Trial::Start) return steps * onePerStep_ / kSwitchBelow;
     if (trial_ == Trial::Probe) return steps * kSwitchBelow * perStep_;
     return std::numeric_limits<double>::infinity();
@@ -164,6 +168,7 @@ class TeamChooser {
   bool onProbation_ = false;  // the active team won a short trial; its window decides
   int replaced_ = 1, probeEveryBefore_ = kMinProbeEvery;
   double replacedPerStep_ = 0, keepBelow_ = 0;
+  int64_t trialSteps_ = kProbeSteps;  // the steps next() gave the trial
   double perStep_ = 0;     // seconds a step on the active team: the mean since the last probe
   double onePerStep_ = 0;  // seconds a step on one thread at the start
   double secondsSinceProbe_ = 0;
