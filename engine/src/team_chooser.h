@@ -1,22 +1,22 @@
 #pragma once
 // How many of the allowed threads step the scene. Two threads in lock-step (two barriers a
-// step) lose badly when another process holds a core: a thread that is descheduled stalls
-// the other at every barrier, for a scheduler's time slice each time. Since any thread count
-// gives bit-identical results, the team can change at any time, so it is chosen by
-// measurement: the step keeps timing its chunks, now and then runs a short probe (kProbeSteps)
-// on the other team size (all allowed threads, or one), and switches when that is clearly
-// faster. The start is a comparison of its own: kProbeSteps on one thread as the yardstick,
-// then kProbeSteps on all of them, which stay unless clearly slower. Steps on trial (all
-// threads at the start, and a probe) are stopped as soon as they have lost whatever the rest
-// would take (`cutoff`), so on a busy machine the wrong team costs about a probe's length of
-// one thread's time, not the many times more that its own steps would take. A trial can also win by luck,
-// in a window where the other process is not running, so a team that wins one is on
-// probation: the team it replaced comes back at the first chunk where the winner's mean over
-// whole chunks (stalls included) no longer keeps it. Probes come at least every
-// kMaxProbeSeconds of stepping, so that a large scene, whose chunks take long, does not stay
-// for minutes on the wrong team after the load has changed; each probe that loses makes the
-// next eight times rarer (down to one in kMaxProbeEvery chunks: a fraction of a percent of the
-// steps), a probe that wins resets the interval.
+// step) lose badly when another process holds a core: a thread that is descheduled stalls the
+// other at every barrier, for a scheduler's time slice each time. Since any thread count gives
+// bit-identical results, the team can change at any time, so it is chosen by measurement: the
+// step keeps timing its chunks, now and then runs a short probe (kProbeSteps) on the other team
+// size (all allowed threads, or one), and switches when that is clearly faster. The start is a
+// comparison of its own: kProbeSteps on one thread as the yardstick, then kProbeSteps on all of
+// them, which stay unless clearly slower. Steps on trial (all threads at the start, and a
+// probe) are stopped as soon as they have lost whatever the rest would take (`cutoff`), so on a
+// busy machine the wrong team costs about a probe's length of one thread's time, not the many
+// times more that its own steps would take. A trial can also win by luck, in a window where the
+// other process is not running, so a team that wins one is on probation: the team it replaced
+// comes back at the first chunk where the winner's mean over whole chunks (stalls included) no
+// longer keeps it. Probes come at least every kMaxProbeSeconds of stepping, so that a large
+// scene, whose chunks take long, does not stay for minutes on the wrong team after the load has
+// changed; each probe that loses makes the next eight times rarer (down to one in
+// kMaxProbeEvery chunks: a fraction of a percent of the steps), a probe that wins resets the
+// interval.
 #include <algorithm>
 #include <cstdint>
 #include <limits>
