@@ -14,6 +14,27 @@
 
 namespace silodem {
 
+// Whether a grain of radius a, at squared distance rho2 from the axis, touches the side wall.
+inline bool touchesSideWall(double rho2, double a, double R) {
+  const double lim = R - a;
+  return lim <= 0 || rho2 > lim * lim;
+}
+
+// A side-wall contact's geometry, for the step's lanes and the scalar evaluation alike: the
+// unit normal into the silo, the surface velocity relative to the wall, the overlap.
+struct SideWallGeometry {
+  Vec3 n, vrel;
+  double rho, delta;
+};
+inline SideWallGeometry sideWallGeometry(double x, double y, double rho2, Vec3 v, Vec3 w, double a, double R,
+                                         double vWall) {
+  const double rho = std::sqrt(rho2);
+  // A particle on the axis can only touch a wall narrower than itself; any normal will do.
+  const Vec3 n = rho > 0 ? Vec3{-x / rho, -y / rho, 0} : Vec3{1, 0, 0};
+  const Vec3 vrel = v - Vec3{0, 0, vWall} - a * cross(w, n);
+  return {n, vrel, rho, rho + a - R};
+}
+
 struct SideWallKernelData {
   const int32_t* cand;
   const uint8_t* flags;  // per slot; `sideFlag` set: the side wall is a candidate
@@ -66,9 +87,8 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
       const Vec3 r = pos[i];
       const double rho2 = r.x * r.x + r.y * r.y;
       const double a = kd.radius[i];
-      const double lim = R - a;
       ln.on[l] = kd.present && (kd.flags[i] & kd.sideFlag);
-      ln.touch[l] = ln.on[l] && (lim <= 0 || rho2 > lim * lim);
+      ln.touch[l] = ln.on[l] && touchesSideWall(rho2, a, R);
       ln.x[l] = r.x; ln.y[l] = r.y; ln.rho2[l] = rho2; ln.a[l] = a; ln.m[l] = kd.mass[i];
       const Vec3 v = vel[i], w = omega[i];
       ln.vx[l] = v.x; ln.vy[l] = v.y; ln.vz[l] = v.z;
@@ -79,15 +99,12 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
       }
     }
     for (int l = 0; l < n; ++l) {
-      const double rho = std::sqrt(ln.rho2[l]);
-      const double a = ln.a[l];
-      // A particle on the axis can only touch a wall narrower than itself; any normal will do.
-      const Vec3 nrm = rho > 0 ? Vec3{-ln.x[l] / rho, -ln.y[l] / rho, 0} : Vec3{1, 0, 0};
-      const Vec3 w{ln.wx[l], ln.wy[l], ln.wz[l]};
-      const Vec3 vrel = Vec3{ln.vx[l], ln.vy[l], ln.vz[l]} - Vec3{0, 0, vWall} - a * cross(w, nrm);
+      const SideWallGeometry gw = sideWallGeometry(ln.x[l], ln.y[l], ln.rho2[l], Vec3{ln.vx[l], ln.vy[l], ln.vz[l]},
+                                                   Vec3{ln.wx[l], ln.wy[l], ln.wz[l]}, ln.a[l], R, vWall);
+      const Vec3 nrm = gw.n;
       Vec3 s{};
       if constexpr (WF) s = {ln.sx[l], ln.sy[l], ln.sz[l]};
-      const ContactResult c = contactForce<L, WF, true>(rho + a - R, nrm, vrel, ln.m[l], mu, lc, s);
+      const ContactResult c = contactForce<L, WF, true>(gw.delta, nrm, gw.vrel, ln.m[l], mu, lc, s);
       // The force in parts, put together in pass C as the scalar form rounds it (see the
       // pair kernel's laneForce).
       if constexpr (WF) {

@@ -276,16 +276,13 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
   const double R = side.radius;
   if (side.present() && (near & kNearSide)) {
     const double rho2 = r.x * r.x + r.y * r.y;
-    const double lim = R - a;
-    if (lim <= 0 || rho2 > lim * lim) {
-      const double rho = std::sqrt(rho2);
-      // A particle on the axis can only touch a wall narrower than itself; any normal will do.
-      const Vec3 n = rho > 0 ? Vec3{-r.x / rho, -r.y / rho, 0} : Vec3{1, 0, 0};
-      const Vec3 vrel = v - Vec3{0, 0, vWall} - a * cross(w, n);
+    if (touchesSideWall(rho2, a, R)) {
+      const SideWallGeometry gw = sideWallGeometry(r.x, r.y, rho2, v, w, a, R, vWall);
+      const Vec3 n = gw.n;
+      const double rho = gw.rho;
       Vec3 scratch{};
       Vec3& s = WF ? side.springs[i] : scratch;
-      const ContactResult c =
-          contactForce<L, WF, Update>(rho + a - R, n, vrel, m, cfg.contact.mu_wall, lc, s);
+      const ContactResult c = contactForce<L, WF, Update>(gw.delta, n, gw.vrel, m, cfg.contact.mu_wall, lc, s);
       F += c.force;
       if constexpr (WF) T -= a * c.nxFt;
       if constexpr (Update) side.fz[i] = c.force.z;

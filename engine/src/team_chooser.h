@@ -99,7 +99,6 @@ class TeamChooser {
       if (perStep < kSwitchBelow * perStep_) {
         replaceOnProbation(team, perStep, active_, perStep_, perStep_);
       } else {
-        restartWindow();
         lost();
       }
       return;
@@ -128,7 +127,6 @@ class TeamChooser {
     trial_ = Trial::None;
     if (trial == Trial::Start) settle(1, onePerStep_);
     if (trial == Trial::Probe) {
-      restartWindow();
       lost();
     }
   }
@@ -161,7 +159,11 @@ class TeamChooser {
     secondsSinceProbe_ = 0;
     stepsSinceProbe_ = 0;
   }
-  void lost() { probeEvery_ = std::min(8 * probeEvery_, kMaxProbeEvery); }
+  // A trial lost: a new window on the active team, and the next trial eight times further off.
+  void lost() {
+    restartWindow();
+    probeEvery_ = std::min(8 * probeEvery_, kMaxProbeEvery);
+  }
   int allowed_ = 1, active_ = 1;
   bool adaptive_ = true;
   Trial trial_ = Trial::None;
