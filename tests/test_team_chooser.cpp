@@ -191,3 +191,49 @@ TEST(TeamChooser, StallingTwoThreadsLoseOnTheirMean) {
   EXPECT_EQ(c.active(), 1);
   EXPECT_GT(onOne, 0.9);
 }
+
+// With no core free, a trial of more threads could only lose: none runs, at the start or
+// later, so a busy run costs what one thread alone does.
+TEST(TeamChooser, NoFreeCoreRunsNoTrials) {
+  TeamChooser c;
+  c.setFreeCores([] { return 0; });
+  c.reset(2, true);
+  int onTwo = 0;
+  for (int k = 0; k < 5000; ++k) {
+    int64_t steps = 200;
+    const int team = c.next(&steps);
+    onTwo += team == 2;
+    c.record(team, steps, 1e-4 * steps * (team == 2 ? 6.0 : 1.0));
+  }
+  EXPECT_EQ(onTwo, 0);
+  EXPECT_EQ(c.active(), 1);
+}
+
+namespace {
+int freeCoresForTest = 0;
+int freeCoresFromTest() { return freeCoresForTest; }
+}  // namespace
+
+// When a core comes free, the next trial comes within the shortest interval and two threads
+// win on an idle machine; a machine that cannot say (-1) is probed as before.
+TEST(TeamChooser, AFreedCoreIsTriedSoon) {
+  TeamChooser c;
+  freeCoresForTest = 0;
+  c.setFreeCores(&freeCoresFromTest);
+  c.reset(2, true);
+  auto idle = [](int team) { return team == 2 ? 0.55 : 1.0; };
+  runChunks(c, 2000, idle);  // idle cores, but the machine says none is free
+  EXPECT_EQ(c.active(), 1);
+  freeCoresForTest = 1;
+  runChunks(c, TeamChooser::kMinProbeEvery + 2, idle);
+  EXPECT_EQ(c.active(), 2);
+
+  TeamChooser unknown;
+  freeCoresForTest = -1;
+  unknown.setFreeCores(&freeCoresFromTest);
+  unknown.reset(2, true);
+  runChunks(unknown, 100, [](int team) { return team == 2 ? 6.0 : 1.0; });
+  EXPECT_EQ(unknown.active(), 1);
+  runChunks(unknown, 600, idle);
+  EXPECT_EQ(unknown.active(), 2);
+}

@@ -12,6 +12,7 @@
 
 #include "contact_law.h"
 #include "force_blocks.h"
+#include "free_cores.h"
 #include "near_list.h"
 #include "neighbor_list.h"
 #include "pair_kernel.h"
@@ -249,13 +250,18 @@ void Simulation::Impl::findWallCandidates() {
 // skin triggers stay where they were.
 void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   const size_t n = p.size();
+  // On the team the steps run on, not on every allowed thread: beside a busy process a
+  // parallel region of more threads waits out a time slice at its barrier, and with a build
+  // every 1,000 steps that cost one thread up to a tenth of its time. The list does not
+  // depend on the thread count.
+  const int threads = std::min(cfg.threads, teams.active());
   if (reorder) reorderParticles();
   else list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
   if (fromNow || list.buildPos.size() != n) {
-    list.build(p.pos, p, cfg.skin, cfg.threads, &seeds_);
+    list.build(p.pos, p, cfg.skin, threads, &seeds_);
   } else {
     const int64_t builds = list.builds;
-    list.build(list.buildPos, p, cfg.skin, cfg.threads, &seeds_);
+    list.build(list.buildPos, p, cfg.skin, threads, &seeds_);
     list.builds = builds;  // a renumbering, not a build
   }
   blocks.build(list, static_cast<int>(n), pairFriction);
@@ -584,6 +590,7 @@ Simulation::Simulation(const SceneConfig& config, const EngineAids& aids) : impl
   impl_->cfg = config;
   impl_->aids = aids;
   impl_->threadMax.assign(8 * config.threads, 0.0);
+  impl_->teams.setFreeCores(&freeCoresNow);
   impl_->teams.reset(config.threads, true);
   impl_->configure();
 }

@@ -16,7 +16,9 @@
 // scene, whose chunks take long, does not stay for minutes on the wrong team after the load has
 // changed; each probe that loses makes the next eight times rarer (down to one in
 // kMaxProbeEvery chunks: a fraction of a percent of the steps), a probe that wins resets the
-// interval.
+// interval. Before a trial of more threads the chooser asks how many cores are free now
+// (setFreeCores, free_cores.h): with none free it skips the trial, which could only lose, and
+// asks again a few chunks later; a machine that cannot say is probed as above.
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -30,6 +32,10 @@ class TeamChooser {
   static constexpr int64_t kProbeSteps = 50;  // steps a probe runs
   static constexpr double kSwitchBelow = 0.9;  // the other team must take < 90 % of the time
   static constexpr double kMaxProbeSeconds = 30;  // of stepping between probes, at most
+
+  // Cores free now, or -1 if unknown; null: never asked. Kept across reset().
+  using FreeCores = int (*)();
+  void setFreeCores(FreeCores freeCores) { freeCores_ = freeCores; }
 
   void reset(int allowed, bool adaptive) {
     allowed_ = std::max(1, allowed);
@@ -50,6 +56,11 @@ class TeamChooser {
       // The start: one thread first, as the yardstick, then all of them against it. Parts too
       // short to time run on all threads until a longer one comes.
       if (*steps < kMinChunk) return active_;
+      if (onePerStep_ != 0 && noFreeCore()) {
+        // The yardstick is in and no core is free for more threads: one thread, no trial.
+        settle(1, onePerStep_);
+        return active_;
+      }
       *steps = std::min(*steps, kProbeSteps);
       trialSteps_ = *steps;
       trial_ = onePerStep_ == 0 ? Trial::Yardstick : Trial::Start;
@@ -60,6 +71,12 @@ class TeamChooser {
       // A team that won a short trial has run a window of chunks with a mean that kept it
       // (record() ends the probation at the first chunk that does not): it stays.
       onProbation_ = false;
+      return active_;
+    }
+    if (other() > active_ && noFreeCore()) {
+      // No trial now, and no lost one either: ask again after the shortest interval.
+      restartWindow();
+      probeEvery_ = kMinProbeEvery;
       return active_;
     }
     *steps = std::min(*steps, kProbeSteps);
@@ -135,6 +152,7 @@ class TeamChooser {
  private:
   enum class Trial { None, Yardstick, Start, Probe };
   int other() const { return active_ == allowed_ ? 1 : allowed_; }
+  bool noFreeCore() const { return freeCores_ && freeCores_() == 0; }
   void settle(int team, double perStep) {
     active_ = team;
     perStep_ = perStep;
@@ -164,6 +182,7 @@ class TeamChooser {
     restartWindow();
     probeEvery_ = std::min(8 * probeEvery_, kMaxProbeEvery);
   }
+  FreeCores freeCores_ = nullptr;
   int allowed_ = 1, active_ = 1;
   bool adaptive_ = true;
   Trial trial_ = Trial::None;
