@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include <unistd.h>
+
+#include "free_cores.h"
 #include "team_chooser.h"
 
 using silodem::TeamChooser;
@@ -192,27 +195,59 @@ TEST(TeamChooser, StallingTwoThreadsLoseOnTheirMean) {
   EXPECT_GT(onOne, 0.9);
 }
 
-// With no core free, a trial of more threads could only lose: none runs, at the start or
-// later, so a busy run costs what one thread alone does.
-TEST(TeamChooser, NoFreeCoreRunsNoTrials) {
-  TeamChooser c;
-  c.setFreeCores([] { return 0; });
-  c.reset(2, true);
+namespace {
+int freeCoresForTest = 0;
+int freeCoresFromTest() { return freeCoresForTest; }
+int flickerCalls = 0;
+int flickeringFreeCores() { return ++flickerCalls % 2; }  // 1, 0, 1, 0, ...
+
+// Chunks run on two threads in `chunks` chunks beside a busy process (two threads: 6x).
+int busyChunksOnTwo(TeamChooser& c, int chunks) {
   int onTwo = 0;
-  for (int k = 0; k < 5000; ++k) {
+  for (int k = 0; k < chunks; ++k) {
     int64_t steps = 200;
     const int team = c.next(&steps);
     onTwo += team == 2;
     c.record(team, steps, 1e-4 * steps * (team == 2 ? 6.0 : 1.0));
   }
-  EXPECT_EQ(onTwo, 0);
+  return onTwo;
+}
+}  // namespace
+
+// With no core free, a trial of more threads could only lose: none runs, at the start or
+// later, for kMaxSkips asks in a row (about 1,000 chunks); after that the count may be wrong
+// (a container sees the host), and a trial comes as rarely as lost probes do.
+TEST(TeamChooser, NoFreeCoreRunsNoTrials) {
+  TeamChooser c;
+  freeCoresForTest = 0;
+  c.setFreeCores(&freeCoresFromTest);
+  c.reset(2, true);
+  EXPECT_EQ(busyChunksOnTwo(c, 1000), 0);
+  EXPECT_EQ(c.active(), 1);
+  EXPECT_LE(busyChunksOnTwo(c, 4000), 4);
   EXPECT_EQ(c.active(), 1);
 }
 
-namespace {
-int freeCoresForTest = 0;
-int freeCoresFromTest() { return freeCoresForTest; }
-}  // namespace
+// A count stuck at zero on an idle machine still lets two threads win, now and then.
+TEST(TeamChooser, ACountStuckAtZeroStillProbesNowAndThen) {
+  TeamChooser c;
+  freeCoresForTest = 0;
+  c.setFreeCores(&freeCoresFromTest);
+  c.reset(2, true);
+  runChunks(c, 2 * TeamChooser::kMaxSkips * TeamChooser::kMinProbeEvery,
+            [](int team) { return team == 2 ? 0.55 : 1.0; });
+  EXPECT_EQ(c.active(), 2);
+}
+
+// A skipped trial is not a lost one, nor a reason to forget the lost ones: with a count that
+// flickers, trials stay as rare as lost probes make them (one in up to 1,024 chunks).
+TEST(TeamChooser, SkippedTrialsKeepTheBackoff) {
+  TeamChooser c;
+  c.setFreeCores(&flickeringFreeCores);
+  c.reset(2, true);
+  EXPECT_LE(busyChunksOnTwo(c, 5000), 10);
+  EXPECT_EQ(c.active(), 1);
+}
 
 // When a core comes free, the next trial comes within the shortest interval and two threads
 // win on an idle machine; a machine that cannot say (-1) is probed as before.
@@ -222,7 +257,7 @@ TEST(TeamChooser, AFreedCoreIsTriedSoon) {
   c.setFreeCores(&freeCoresFromTest);
   c.reset(2, true);
   auto idle = [](int team) { return team == 2 ? 0.55 : 1.0; };
-  runChunks(c, 2000, idle);  // idle cores, but the machine says none is free
+  runChunks(c, 500, idle);  // idle cores, but the machine says none is free
   EXPECT_EQ(c.active(), 1);
   freeCoresForTest = 1;
   runChunks(c, TeamChooser::kMinProbeEvery + 2, idle);
@@ -236,4 +271,15 @@ TEST(TeamChooser, AFreedCoreIsTriedSoon) {
   EXPECT_EQ(unknown.active(), 1);
   runChunks(unknown, 600, idle);
   EXPECT_EQ(unknown.active(), 2);
+}
+
+// On Linux the count is read, not guessed: between none and all cores but the caller's.
+TEST(FreeCores, LinuxGivesACountBelowTheCores) {
+#ifdef __linux__
+  const int free = silodem::freeCoresNow();
+  EXPECT_GE(free, 0);
+  EXPECT_LT(free, sysconf(_SC_NPROCESSORS_ONLN));
+#else
+  GTEST_SKIP() << "reads Linux's /proc";
+#endif
 }

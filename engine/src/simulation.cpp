@@ -250,11 +250,11 @@ void Simulation::Impl::findWallCandidates() {
 // skin triggers stay where they were.
 void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   const size_t n = p.size();
-  // On the team the steps run on, not on every allowed thread: beside a busy process a
+  // On the team the steps run on now, not on every allowed thread: beside a busy process a
   // parallel region of more threads waits out a time slice at its barrier, and with a build
   // every 1,000 steps that cost one thread up to a tenth of its time. The list does not
   // depend on the thread count.
-  const int threads = std::min(cfg.threads, teams.active());
+  const int threads = std::max(1, std::min(cfg.threads, team));
   if (reorder) reorderParticles();
   else list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
   if (fromNow || list.buildPos.size() != n) {

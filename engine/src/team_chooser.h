@@ -18,7 +18,9 @@
 // kMaxProbeEvery chunks: a fraction of a percent of the steps), a probe that wins resets the
 // interval. Before a trial of more threads the chooser asks how many cores are free now
 // (setFreeCores, free_cores.h): with none free it skips the trial, which could only lose, and
-// asks again a few chunks later; a machine that cannot say is probed as above.
+// asks again kMinProbeEvery chunks later, the probes' interval unchanged; a machine that
+// cannot say is probed as above. Since the count is a guess (a sample, host-wide in a
+// container), a trial runs anyway after kMaxSkips skips in a row.
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -32,6 +34,7 @@ class TeamChooser {
   static constexpr int64_t kProbeSteps = 50;  // steps a probe runs
   static constexpr double kSwitchBelow = 0.9;  // the other team must take < 90 % of the time
   static constexpr double kMaxProbeSeconds = 30;  // of stepping between probes, at most
+  static constexpr int kMaxSkips = kMaxProbeEvery / kMinProbeEvery;  // trials skipped in a row
 
   // Cores free now, or -1 if unknown; null: never asked. Kept across reset().
   using FreeCores = int (*)();
@@ -47,6 +50,7 @@ class TeamChooser {
     probeEvery_ = kMinProbeEvery;
     trial_ = Trial::None;
     onProbation_ = false;
+    skips_ = 0;
   }
   // The team for the next `*steps` steps (the rest of a chunk); a probe shortens *steps.
   int next(int64_t* steps) {
@@ -56,11 +60,12 @@ class TeamChooser {
       // The start: one thread first, as the yardstick, then all of them against it. Parts too
       // short to time run on all threads until a longer one comes.
       if (*steps < kMinChunk) return active_;
-      if (onePerStep_ != 0 && noFreeCore()) {
+      if (onePerStep_ != 0 && skipForNoFreeCore()) {
         // The yardstick is in and no core is free for more threads: one thread, no trial.
         settle(1, onePerStep_);
         return active_;
       }
+      skips_ = 0;
       *steps = std::min(*steps, kProbeSteps);
       trialSteps_ = *steps;
       trial_ = onePerStep_ == 0 ? Trial::Yardstick : Trial::Start;
@@ -73,12 +78,12 @@ class TeamChooser {
       onProbation_ = false;
       return active_;
     }
-    if (other() > active_ && noFreeCore()) {
-      // No trial now, and no lost one either: ask again after the shortest interval.
-      restartWindow();
-      probeEvery_ = kMinProbeEvery;
+    if (other() > active_ && skipForNoFreeCore()) {
+      // No trial now, and no lost one either: ask again kMinProbeEvery chunks on.
+      sinceProbe_ = std::max(0, probeEvery_ - kMinProbeEvery);
       return active_;
     }
+    skips_ = 0;
     *steps = std::min(*steps, kProbeSteps);
     trialSteps_ = *steps;
     trial_ = Trial::Probe;
@@ -152,7 +157,11 @@ class TeamChooser {
  private:
   enum class Trial { None, Yardstick, Start, Probe };
   int other() const { return active_ == allowed_ ? 1 : allowed_; }
-  bool noFreeCore() const { return freeCores_ && freeCores_() == 0; }
+  bool skipForNoFreeCore() {
+    if (!freeCores_ || skips_ >= kMaxSkips || freeCores_() != 0) return false;
+    ++skips_;
+    return true;
+  }
   void settle(int team, double perStep) {
     active_ = team;
     perStep_ = perStep;
@@ -183,6 +192,7 @@ class TeamChooser {
     probeEvery_ = std::min(8 * probeEvery_, kMaxProbeEvery);
   }
   FreeCores freeCores_ = nullptr;
+  int skips_ = 0;  // trials skipped in a row for want of a free core
   int allowed_ = 1, active_ = 1;
   bool adaptive_ = true;
   Trial trial_ = Trial::None;
