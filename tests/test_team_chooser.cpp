@@ -203,14 +203,16 @@ int flickeringFreeCores() { return ++flickerCalls % 2; }  // 1, 0, 1, 0, ...
 
 // Chunks run on two threads in `chunks` chunks beside a busy process (two threads: 6x).
 int busyChunksOnTwo(TeamChooser& c, int chunks) {
-  int onTwo = 0;
-  for (int k = 0; k < chunks; ++k) {
-    int64_t steps = 200;
-    const int team = c.next(&steps);
-    onTwo += team == 2;
-    c.record(team, steps, 1e-4 * steps * (team == 2 ? 6.0 : 1.0));
-  }
-  return onTwo;
+  const double onOne = runChunks(c, chunks, [](int team) { return team == 2 ? 6.0 : 1.0; });
+  return static_cast<int>(std::lround(chunks * (1 - onOne)));
+}
+
+// A chooser of two threads that asks `freeCores`.
+TeamChooser askingChooser(TeamChooser::FreeCores freeCores) {
+  TeamChooser c;
+  c.setFreeCores(freeCores);
+  c.reset(2, true);
+  return c;
 }
 }  // namespace
 
@@ -218,10 +220,8 @@ int busyChunksOnTwo(TeamChooser& c, int chunks) {
 // later, for kMaxSkips asks in a row (about 1,000 chunks); after that the count may be wrong
 // (a container sees the host), and a trial comes as rarely as lost probes do.
 TEST(TeamChooser, NoFreeCoreRunsNoTrials) {
-  TeamChooser c;
   freeCoresForTest = 0;
-  c.setFreeCores(&freeCoresFromTest);
-  c.reset(2, true);
+  TeamChooser c = askingChooser(&freeCoresFromTest);
   EXPECT_EQ(busyChunksOnTwo(c, 1000), 0);
   EXPECT_EQ(c.active(), 1);
   EXPECT_LE(busyChunksOnTwo(c, 4000), 4);
@@ -230,10 +230,8 @@ TEST(TeamChooser, NoFreeCoreRunsNoTrials) {
 
 // A count stuck at zero on an idle machine still lets two threads win, now and then.
 TEST(TeamChooser, ACountStuckAtZeroStillProbesNowAndThen) {
-  TeamChooser c;
   freeCoresForTest = 0;
-  c.setFreeCores(&freeCoresFromTest);
-  c.reset(2, true);
+  TeamChooser c = askingChooser(&freeCoresFromTest);
   runChunks(c, 2 * TeamChooser::kMaxSkips * TeamChooser::kMinProbeEvery,
             [](int team) { return team == 2 ? 0.55 : 1.0; });
   EXPECT_EQ(c.active(), 2);
@@ -242,9 +240,7 @@ TEST(TeamChooser, ACountStuckAtZeroStillProbesNowAndThen) {
 // A skipped trial is not a lost one, nor a reason to forget the lost ones: with a count that
 // flickers, trials stay as rare as lost probes make them (one in up to 1,024 chunks).
 TEST(TeamChooser, SkippedTrialsKeepTheBackoff) {
-  TeamChooser c;
-  c.setFreeCores(&flickeringFreeCores);
-  c.reset(2, true);
+  TeamChooser c = askingChooser(&flickeringFreeCores);
   EXPECT_LE(busyChunksOnTwo(c, 5000), 10);
   EXPECT_EQ(c.active(), 1);
 }
@@ -252,10 +248,8 @@ TEST(TeamChooser, SkippedTrialsKeepTheBackoff) {
 // When a core comes free, the next trial comes within the shortest interval and two threads
 // win on an idle machine; a machine that cannot say (-1) is probed as before.
 TEST(TeamChooser, AFreedCoreIsTriedSoon) {
-  TeamChooser c;
   freeCoresForTest = 0;
-  c.setFreeCores(&freeCoresFromTest);
-  c.reset(2, true);
+  TeamChooser c = askingChooser(&freeCoresFromTest);
   auto idle = [](int team) { return team == 2 ? 0.55 : 1.0; };
   runChunks(c, 500, idle);  // idle cores, but the machine says none is free
   EXPECT_EQ(c.active(), 1);
@@ -263,10 +257,8 @@ TEST(TeamChooser, AFreedCoreIsTriedSoon) {
   runChunks(c, TeamChooser::kMinProbeEvery + 2, idle);
   EXPECT_EQ(c.active(), 2);
 
-  TeamChooser unknown;
   freeCoresForTest = -1;
-  unknown.setFreeCores(&freeCoresFromTest);
-  unknown.reset(2, true);
+  TeamChooser unknown = askingChooser(&freeCoresFromTest);
   runChunks(unknown, 100, [](int team) { return team == 2 ? 6.0 : 1.0; });
   EXPECT_EQ(unknown.active(), 1);
   runChunks(unknown, 600, idle);

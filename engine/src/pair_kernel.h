@@ -19,6 +19,18 @@ namespace silodem {
 // Entries a chunk of the lane passes: their arrays (24 of them) stay in the L1 cache.
 inline constexpr int kLaneChunk = 128;
 
+// A lane's force, formed as one pass forms it (for the pair and side-wall kernels' lanes, whose
+// `Lanes` both have these fields). With friction the Coulomb branch lies between the normal
+// force's product and its sum with the tangential force, so one pass rounds the product first;
+// in lanes the compiler would fuse the two, so the parts are added here. Without friction one
+// pass fuses the product into the force sums that use it; formed here, inlined next to those
+// sums, it is fused the same way.
+template <bool Friction, class Lanes>
+inline Vec3 laneForce(const Lanes& ln, int q) {
+  if constexpr (Friction) return Vec3{ln.nx[q], ln.ny[q], ln.nz[q]} + Vec3{ln.fx[q], ln.fy[q], ln.fz[q]};
+  else return ln.fn[q] * Vec3{ln.ux[q], ln.uy[q], ln.uz[q]};
+}
+
 struct PairKernelData {
   const int32_t* off;
   const int32_t* partner;
@@ -196,15 +208,6 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       }
     }
     // C. The sums, in the list's order; a grain's sums are added when its entries are done.
-    // A lane's force, formed as in one pass. With friction the Coulomb branch lies between the
-    // normal force's product and its sum with the tangential force, so one pass rounds the
-    // product first; in lanes the compiler would fuse the two, so the parts are added here.
-    // Without friction one pass fuses the product into the force sums that use it; formed
-    // here, next to those sums, it is fused the same way.
-    auto laneForce = [&ln](int q) {
-      if constexpr (PF) return Vec3{ln.nx[q], ln.ny[q], ln.nz[q]} + Vec3{ln.fx[q], ln.fy[q], ln.fz[q]};
-      else return ln.fn[q] * Vec3{ln.ux[q], ln.uy[q], ln.uz[q]};
-    };
     for (int q = 0; ic < b1;) {
       if (tc == nearEnd[ic]) {
         force[ic] += Fi;
@@ -227,7 +230,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
           if constexpr (PF) shear[e] = {};
           continue;
         }
-        const Vec3 f = laneForce(q);
+        const Vec3 f = laneForce<PF>(ln, q);
         Fi += f;
         force[j] -= f;
         if constexpr (PF) {
@@ -247,7 +250,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
           if constexpr (PF) ct[e] = {};
           continue;
         }
-        const Vec3 f = laneForce(q);
+        const Vec3 f = laneForce<PF>(ln, q);
         Fi += f;
         cf[e] = f;
         if constexpr (PF) {

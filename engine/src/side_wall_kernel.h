@@ -105,8 +105,7 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
       Vec3 s{};
       if constexpr (WF) s = {ln.sx[l], ln.sy[l], ln.sz[l]};
       const ContactResult c = contactForce<L, WF, true>(gw.delta, nrm, gw.vrel, ln.m[l], mu, lc, s);
-      // The force in parts, put together in pass C as the scalar form rounds it (see the
-      // pair kernel's laneForce).
+      // The force in parts, put together in pass C as the scalar form rounds it (laneForce).
       if constexpr (WF) {
         ln.nx[l] = c.normal.x; ln.ny[l] = c.normal.y; ln.nz[l] = c.normal.z;
         ln.fx[l] = c.tangential.x; ln.fy[l] = c.tangential.y; ln.fz[l] = c.tangential.z;
@@ -123,9 +122,7 @@ inline void sideWallForces(const SideWallKernelData& kd, int c0, int c1, double 
       if constexpr (Rot) T = torque[i];
       fz[i] = 0;
       if (ln.touch[l]) {
-        Vec3 f;
-        if constexpr (WF) f = Vec3{ln.nx[l], ln.ny[l], ln.nz[l]} + Vec3{ln.fx[l], ln.fy[l], ln.fz[l]};
-        else f = ln.fn[l] * Vec3{ln.ux[l], ln.uy[l], ln.uz[l]};
+        const Vec3 f = laneForce<WF>(ln, l);
         F += f;
         if constexpr (WF) {
           T -= ln.a[l] * Vec3{ln.tx[l], ln.ty[l], ln.tz[l]};

@@ -254,7 +254,7 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   // parallel region of more threads waits out a time slice at its barrier, and with a build
   // every 1,000 steps that cost one thread up to a tenth of its time. The list does not
   // depend on the thread count.
-  const int threads = std::max(1, std::min(cfg.threads, team));
+  const int threads = std::min(cfg.threads, team);
   if (reorder) reorderParticles();
   else list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
   if (fromNow || list.buildPos.size() != n) {
@@ -293,7 +293,7 @@ inline void Simulation::Impl::wallContacts(int i, uint8_t near, double vWall, Ve
       if constexpr (WF) T -= a * c.nxFt;
       if constexpr (Update) side.fz[i] = c.force.z;
       // The branch runs from the contact point on the wall to the centre, as the floor's does.
-      if (rec) rec[(*nrec)++] = {ContactKind::SideWall, i, -1, (R - rho) * n, c.force, c.fn, c.ft, rho + a - R};
+      if (rec) rec[(*nrec)++] = {ContactKind::SideWall, i, -1, (R - rho) * n, c.force, c.fn, c.ft, gw.delta};
     } else if constexpr (WF && Update) {
       side.springs[i] = {};
     }

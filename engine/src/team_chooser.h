@@ -65,7 +65,6 @@ class TeamChooser {
         settle(1, onePerStep_);
         return active_;
       }
-      skips_ = 0;
       *steps = std::min(*steps, kProbeSteps);
       trialSteps_ = *steps;
       trial_ = onePerStep_ == 0 ? Trial::Yardstick : Trial::Start;
@@ -83,7 +82,6 @@ class TeamChooser {
       sinceProbe_ = std::max(0, probeEvery_ - kMinProbeEvery);
       return active_;
     }
-    skips_ = 0;
     *steps = std::min(*steps, kProbeSteps);
     trialSteps_ = *steps;
     trial_ = Trial::Probe;
@@ -157,10 +155,14 @@ class TeamChooser {
  private:
   enum class Trial { None, Yardstick, Start, Probe };
   int other() const { return active_ == allowed_ ? 1 : allowed_; }
+  // Whether to skip the trial of more threads about to run; a trial that runs ends the skips.
   bool skipForNoFreeCore() {
-    if (!freeCores_ || skips_ >= kMaxSkips || freeCores_() != 0) return false;
-    ++skips_;
-    return true;
+    if (freeCores_ && skips_ < kMaxSkips && freeCores_() == 0) {
+      ++skips_;
+      return true;
+    }
+    skips_ = 0;
+    return false;
   }
   void settle(int team, double perStep) {
     active_ = team;
