@@ -61,20 +61,24 @@ int runBench(const BenchOptions& o) {
                                      {"checks", st.checks * us}};
       if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
-                    "(%.2f s, %lld rebuilds, %.1f neighbours and %.2f contacts per particle, %.0f B a grain, "
-                    "ended on %d thread%s)\n",
+                    "(%.2f s, %lld rebuilds, %.1f neighbours, %.1f near and %.2f contacts per particle, "
+                    "%.0f B a grain, ended on %d thread%s)\n",
                     cs.name, pk.state.particles.size(), cs.radius, t, o.steps, SceneConfig{}.skin, tm.rate,
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
-                    tm.contactsPerParticle, perGrain, tm.activeThreads, tm.activeThreads == 1 ? "" : "s");
-        std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld), pair forces %.1f, "
-                    "walls %.1f, gather+kick+drift %.1f, checks %.1f\n", st.drift * us, st.rebuild * us,
-                    st.nearBuild * us, static_cast<long long>(st.nearBuilds), st.pairForces * us, st.walls * us,
-                    st.kick * us, st.checks * us);
+                    tm.nearPerParticle, tm.contactsPerParticle, perGrain, tm.activeThreads,
+                    tm.activeThreads == 1 ? "" : "s");
+        std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld, second skin %.3g d "
+                    "at the end), pair forces %.1f, walls %.1f, gather+kick+drift %.1f, checks %.1f\n",
+                    st.drift * us, st.rebuild * us, st.nearBuild * us, static_cast<long long>(st.nearBuilds),
+                    st.nearSkin, st.pairForces * us, st.walls * us, st.kick * us, st.checks * us);
       }
       jc["threads"][std::to_string(t)] = {{"particle_steps_per_second", tm.rate}, {"seconds", tm.seconds},
                                           {"rebuilds", tm.rebuilds},
                                           {"neighbors_per_particle", tm.neighborsPerParticle},
+                                          {"near_entries_per_particle", tm.nearPerParticle},
                                           {"contacts_per_particle", tm.contactsPerParticle},
+                                          {"near_builds", tm.stages.nearBuilds},
+                                          {"second_skin_at_end", tm.stages.nearSkin},
                                           {"ns_per_particle_step", 1e9 / tm.rate},
                                           {"active_threads_at_end", tm.activeThreads},
                                           {"stage_microseconds_per_step", stages}};

@@ -67,7 +67,8 @@ Timing timeSteps(const Packing& pk, int threads, int steps, const EngineAids::Ex
   int64_t contacts = 0;
   for (const ContactRecord& r : sim.contacts()) contacts += r.kind == ContactKind::Pair;
   return {threads, s, n * steps / s, sim.rebuildCount() - r0,
-          static_cast<double>(sim.neighborEntries()) / n, static_cast<double>(contacts) / n, stages,
+          static_cast<double>(sim.neighborEntries()) / n, static_cast<double>(sim.nearEntries()) / n,
+          static_cast<double>(contacts) / n, stages,
           sim.memoryBytes(), sim.activeThreads()};
 }
 

@@ -19,6 +19,7 @@ struct Timing {
   double rate;  // particle-steps per second
   int64_t rebuilds;
   double neighborsPerParticle;
+  double nearPerParticle;  // list entries within the second skin, which the pair stage walks
   double contactsPerParticle;
   StageTimings stages;   // wall time per stage over the timed steps (thread 0's view)
   size_t engineBytes;    // what the engine holds for the scene

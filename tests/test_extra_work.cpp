@@ -107,6 +107,31 @@ TEST(ExtraWork, TestingOnlyNearPairsChangesNothing) {
   EXPECT_GT(t.nearBuilds, t.rebuilds + 12000 / 1000 + 10);
 }
 
+// The width of the second skin changes no result either (engine/src/near_skin.h): the width
+// the engine chooses at each near build, the widest and the narrowest, held fixed, give the same
+// bits. The falling column is fast at first and then settles: the chosen width moves.
+TEST(ExtraWork, TheSecondSkinsWidthChangesNothing) {
+  const Simulation chosen = frictionalPour(EngineAids{}, 5);
+  int64_t builds[2] = {};
+  int k = 0;
+  for (double width : {kNearSkin, kNearSkin / 16}) {
+    EngineAids aids;
+    aids.nearSkin = width;
+    SCOPED_TRACE(width);
+    const Simulation fixed = frictionalPour(aids, 5);
+    expectSameTrajectory(chosen, fixed);
+    EXPECT_EQ(fixed.stageTimings().nearSkin, width);
+    builds[k++] = fixed.stageTimings().nearBuilds;
+  }
+  // The narrowest skin builds more often; the chosen width ends below the widest (the column
+  // has settled) with builds between the two fixed widths' counts.
+  const StageTimings t = chosen.stageTimings();
+  EXPECT_LT(builds[0], builds[1]);
+  EXPECT_LT(t.nearSkin, kNearSkin);
+  EXPECT_GE(t.nearSkin, kNearSkin / 16);
+  EXPECT_LT(t.nearBuilds, builds[1]);
+}
+
 // The pair and side-wall kernels take their entries in chunks, the contact law in vector lanes
 // with a scalar remainder (pair_kernel.h). Chunks of one entry (no lanes at all) and of seven
 // (chunk ends inside a grain's entries, short remainders) give the bits of the full chunks: an

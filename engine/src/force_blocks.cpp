@@ -1,4 +1,5 @@
 #include "force_blocks.h"
+#include "headroom.h"
 
 #include <algorithm>
 
@@ -20,13 +21,13 @@ void ForceBlocks::build(const NeighborList& list, int n, bool torques) {
   for (int i = 0; i < n; ++i)
     for (int e = crossBegin[i]; e < list.offsets[i + 1]; ++e) ++revOffsets[list.partner[e] + 1];
   for (int i = 0; i < n; ++i) revOffsets[i + 1] += revOffsets[i];
-  revSlots.resize(slots);
+  resizeWithHeadroom(revSlots, slots);
   std::vector<int32_t> fill(revOffsets.begin(), revOffsets.end() - 1);
   for (int i = 0; i < n; ++i)
     for (int e = crossBegin[i]; e < list.offsets[i + 1]; ++e)
       revSlots[fill[list.partner[e]]++] = crossSlot[i] + (e - crossBegin[i]);
-  crossF.resize(slots);
-  crossT.resize(torques ? slots : 0);
+  resizeWithHeadroom(crossF, slots);
+  resizeWithHeadroom(crossT, torques ? slots : 0);
 }
 
 size_t ForceBlocks::bytes() const {

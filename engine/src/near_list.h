@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "headroom.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -27,20 +28,27 @@ struct NearList {
   // Sized as the Verlet list. Particle i of a block starting at b0 uses [begin, end[i]), begin
   // being end[i - 1], or the list's off[b0] for the block's first particle.
   std::vector<NearEntry> slots;
+  // With friction, each near entry's tangential spring, beside the entry: the step reads and
+  // writes the springs in one stream, not scattered through the list's (NeighborList::shear),
+  // which the near build fills them from and which they are written back to at each near build
+  // and at the end of each run of steps, so that outside the steps the list's springs are the
+  // springs.
+  std::vector<Vec3> springs;
   std::vector<int32_t> localEnd, end;  // per particle: end of its in-block entries, of all
   std::vector<Vec3> builtAt;           // positions at the near build
   bool dirty = true;                   // the Verlet list changed: build before the next forces
 
-  void resize(size_t entries, size_t particles) {
-    slots.resize(entries);
+  void resize(size_t entries, size_t particles, bool withSprings) {
+    resizeWithHeadroom(slots, entries);
+    resizeWithHeadroom(springs, withSprings ? entries : 0);
     localEnd.resize(particles);
     end.resize(particles);
     builtAt.resize(particles);
     dirty = true;
   }
   size_t bytes() const {
-    return slots.capacity() * sizeof(NearEntry) + (localEnd.capacity() + end.capacity()) * 4 +
-           builtAt.capacity() * sizeof(Vec3);
+    return slots.capacity() * sizeof(NearEntry) + springs.capacity() * sizeof(Vec3) +
+           (localEnd.capacity() + end.capacity()) * 4 + builtAt.capacity() * sizeof(Vec3);
   }
 };
 

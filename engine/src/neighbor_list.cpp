@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "silodem/engine/cell_grid.h"
+#include "headroom.h"
 
 namespace silodem {
 
@@ -65,8 +66,11 @@ void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p,
   }
   for (int i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
   const int total = offsets[n];
-  partner.resize(total);
-  if (keepShear) shear.assign(total, Vec3{});
+  resizeWithHeadroom(partner, total);
+  if (keepShear) {
+    resizeWithHeadroom(shear, total);
+    std::fill(shear.begin(), shear.end(), Vec3{});
+  }
   const bool carry = keepShear && seeds && static_cast<int>(seeds->offsets.size()) == n + 1;
 
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)

@@ -12,6 +12,7 @@
 #include "contact_law.h"
 #include "grain_properties.h"
 #include "near_list.h"
+#include "near_skin.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -45,10 +46,10 @@ struct PairKernelData {
   Vec3* force;
   Vec3* torque;
   NearEntry* near;
+  Vec3* nearSpring;  // with friction: the near entries' springs (near_list.h)
   int32_t* nearLocalEnd;
   int32_t* nearEnd;
   Vec3* nearBuiltAt;
-  double nearSkin;
   int laneChunk;  // entries a chunk of the lane passes, 1 to kLaneChunk
   GrainProperties grains;
   Vec3 g;
@@ -56,17 +57,34 @@ struct PairKernelData {
   LawConstants lc;
 };
 
-// Builds the near entries (near_list.h) of the block's grains from the current positions, and
-// clears the springs and cross slots of the entries left out, as the step would.
+// With friction, writes the springs of the block's near entries back to the list's.
+template <bool PF>
+inline void writeBackNearSprings(const PairKernelData& kd, int b0, int b1) {
+  if constexpr (PF) {
+    if (b0 >= b1) return;
+    const NearEntry* __restrict near = kd.near;
+    const Vec3* __restrict spring = kd.nearSpring;
+    Vec3* __restrict shear = kd.shear;
+    for (int q = kd.off[b0], qEnd = kd.nearEnd[b1 - 1]; q < qEnd; ++q) shear[near[q].entry] = spring[q];
+  }
+}
+
+// Builds the near entries (near_list.h) of the block's grains from the current positions, at
+// this second skin, and clears the springs and cross slots of the entries left out, as the step
+// would. The springs are taken from the list's: write the old near entries' back first. Adds to
+// `counts` the block's list entries and those within half, one and two skins.
 template <bool PF, bool U>
-inline void buildNearEntries(const PairKernelData& kd, int b0, int b1) {
+inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double skin,
+                             NearSkinChooser::Counts& counts) {
   const int32_t* __restrict off = kd.off;
   const int32_t* __restrict partner = kd.partner;
   Vec3* __restrict shear = kd.shear;
   const Vec3* __restrict pos = kd.pos;
   NearEntry* __restrict near = kd.near;
+  Vec3* __restrict nearSpring = kd.nearSpring;
   const GrainProperties gp = kd.grains;
   int q = b0 < b1 ? off[b0] : 0;
+  int64_t half = 0, twice = 0;
   for (int i = b0; i < b1; ++i) {
     const Vec3 ri = pos[i];
     const double ai = gp.radiusOf<U>(i);
@@ -75,8 +93,14 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1) {
     Vec3* __restrict ct = PF ? kd.crossT + (kd.crossSlot[i] - split) : nullptr;
     auto keep = [&](int e) {
       const int j = partner[e];
-      const double cut = ai + gp.radiusOf<U>(j) + kd.nearSkin;
-      if (norm2(ri - pos[j]) < cut * cut) {
+      const double rs = ai + gp.radiusOf<U>(j);
+      const double d2 = norm2(ri - pos[j]);
+      const double cutHalf = rs + 0.5 * skin, cutTwice = rs + 2 * skin;
+      half += d2 < cutHalf * cutHalf;
+      twice += d2 < cutTwice * cutTwice;
+      const double cut = rs + skin;
+      if (d2 < cut * cut) {
+        if constexpr (PF) nearSpring[q] = shear[e];
         near[q++] = {e, i, j};
         return true;
       }
@@ -92,6 +116,12 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1) {
     }
     kd.nearEnd[i] = q;
     kd.nearBuiltAt[i] = ri;
+  }
+  if (b0 < b1) {
+    counts.half += half;
+    counts.same += q - off[b0];
+    counts.twice += twice;
+    counts.listEntries += off[b1] - off[b0];
   }
 }
 
@@ -109,7 +139,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
   constexpr int kBatch = kLaneChunk;
   const int chunk = kd.laneChunk;
   const int32_t* __restrict off = kd.off;
-  Vec3* __restrict shear = kd.shear;
+  Vec3* __restrict spring = kd.nearSpring;
   const int32_t* __restrict crossBegin = kd.crossBegin;
   const int32_t* __restrict crossSlot = kd.crossSlot;
   Vec3* __restrict crossF = kd.crossF;
@@ -160,7 +190,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       // scattered loads would be gathers, which cost more here.
       asm volatile("");
       const NearEntry ne = near[qa + l];
-      const int e = ne.entry, i = ne.owner, j = ne.partner;
+      const int i = ne.owner, j = ne.partner;
       const Vec3 d = pos[i] - pos[j];
       const double r2 = norm2(d);
       const double ai = gp.radiusOf<U>(i), aj = gp.radiusOf<U>(j);
@@ -174,7 +204,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       if constexpr (PF) {
         const Vec3 w = ai * omega[i] + aj * omega[j];
         ln.wx[l] = w.x; ln.wy[l] = w.y; ln.wz[l] = w.z;
-        const Vec3 sh = shear[e];
+        const Vec3 sh = spring[qa + l];
         ln.sx[l] = sh.x; ln.sy[l] = sh.y; ln.sz[l] = sh.z;
       }
       double meff;
@@ -224,10 +254,9 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       Vec3* __restrict ct = PF ? crossT + (crossSlot[ic] - split) : nullptr;
       const int tLocal = std::min(nearLocalEnd[ic], tc + (n - q));
       for (; tc < tLocal; ++tc, ++q) {
-        const NearEntry ne = near[tc];
-        const int e = ne.entry, j = ne.partner;
+        const int j = near[tc].partner;
         if (!ln.touch[q]) {
-          if constexpr (PF) shear[e] = {};
+          if constexpr (PF) spring[tc] = {};
           continue;
         }
         const Vec3 f = laneForce<PF>(ln, q);
@@ -235,7 +264,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
         force[j] -= f;
         if constexpr (PF) {
           const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
-          shear[e] = {ln.sx[q], ln.sy[q], ln.sz[q]};
+          spring[tc] = {ln.sx[q], ln.sy[q], ln.sz[q]};
           Ti -= ai * nxFt;
           torque[j] -= gp.radiusOf<U>(j) * nxFt;
         }
@@ -245,7 +274,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
       for (; tc < tEnd; ++tc, ++q) {
         const int e = near[tc].entry;
         if (!ln.touch[q]) {
-          if constexpr (PF) shear[e] = {};
+          if constexpr (PF) spring[tc] = {};
           cf[e] = {};
           if constexpr (PF) ct[e] = {};
           continue;
@@ -255,7 +284,7 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
         cf[e] = f;
         if constexpr (PF) {
           const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
-          shear[e] = {ln.sx[q], ln.sy[q], ln.sz[q]};
+          spring[tc] = {ln.sx[q], ln.sy[q], ln.sz[q]};
           Ti -= ai * nxFt;
           ct[e] = nxFt;
         }

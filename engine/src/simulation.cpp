@@ -14,6 +14,7 @@
 #include "force_blocks.h"
 #include "free_cores.h"
 #include "near_list.h"
+#include "near_skin.h"
 #include "neighbor_list.h"
 #include "pair_kernel.h"
 #include "side_wall_kernel.h"
@@ -67,6 +68,12 @@ struct Simulation::Impl {
   NeighborList list;
   ForceBlocks blocks;
   NearList near;  // the list's entries within the second skin (near_list.h)
+  NearSkinChooser nearSkin;  // its width, chosen at each near build (near_skin.h)
+  // Steps since the near build and the largest squared move since it, as of the last step;
+  // -1 steps when the near entries were out of date at that step (no move is known).
+  int64_t nearAge = -1;
+  double nearSeen2 = 0;
+  std::vector<NearSkinChooser::Counts> nearCounts;  // per thread, of its blocks at the near build
   CylinderWall side;  // its springs and last vertical forces per slot (walls.h)
   PlaneWall floor;
   std::vector<int32_t> wallCand;             // slots that may touch a wall before the next build
@@ -132,6 +139,11 @@ void Simulation::Impl::configure() {
   list.listImmobilePairs = aids.extraWork.immobilePairs;
   side.radius = cfg.cylinderRadius;
   floor.exists = cfg.hasFloor;
+  // The second skin no wider than the list's own (with skin 0 both are empty); as wide as the
+  // list's, the near entries are all of them.
+  if (aids.extraWork.farPairs) nearSkin.reset(cfg.skin, cfg.skin);
+  else if (aids.nearSkin > 0) nearSkin.reset(std::min(cfg.skin, aids.nearSkin), std::min(cfg.skin, aids.nearSkin));
+  else nearSkin.reset(std::min(cfg.skin, kNearSkin) / NearSkinChooser::kNarrowing, std::min(cfg.skin, kNearSkin));
   floor.z = cfg.floorZ;
   classify();
 }
@@ -265,7 +277,7 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
     list.builds = builds;  // a renumbering, not a build
   }
   blocks.build(list, static_cast<int>(n), pairFriction);
-  near.resize(list.entries(), n);
+  near.resize(list.entries(), n, pairFriction);
   findWallCandidates();
   listDirty = false;
   pubStale = true;
@@ -353,14 +365,17 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const double dt = s.cfg.dt, half = 0.5 * dt;
   // The second skin (near_list.h), no wider than the list's own (with skin 0 both are empty);
   // as wide as the list's, the near entries are all of them.
-  const double nearSkin = s.aids.extraWork.farPairs ? s.cfg.skin : std::min(s.cfg.skin, kNearSkin);
   // Each step checks only the moves since the near build, against half the second skin (less
   // a hair, so that the bound on how close a left-out pair can come holds with the rounding
   // of the distances). The list's own moves are checked at near builds only: a list that
   // holds there for moves of half the skin less half the second skin holds until the next.
-  const double nearHalf2 = 0.25 * (1 - 1e-9) * nearSkin * nearSkin;
-  const double listSlack = 0.5 * (s.cfg.skin - nearSkin);
-  const double listHalf2 = (1 - 1e-9) * listSlack * listSlack;
+  // The second skin changes only at near builds, before that check.
+  const double listSkin = s.cfg.skin;
+  auto moveBounds = [listSkin](double skin, double& nearHalf2, double& listHalf2) {
+    nearHalf2 = 0.25 * (1 - 1e-9) * skin * skin;
+    const double listSlack = 0.5 * (listSkin - skin);
+    listHalf2 = (1 - 1e-9) * listSlack * listSlack;
+  };
   const bool forced = s.aids.rebuildEveryStep;
   const int laneChunk = s.aids.laneChunk > 0 ? std::min(s.aids.laneChunk, kLaneChunk) : kLaneChunk;
   const Vec3 g = s.cfg.gravity;
@@ -388,14 +403,18 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const PairKernelData kd{s.list.offsets.data(), s.list.partner.data(), PF ? s.list.shear.data() : nullptr,
                           s.blocks.crossBegin.data(), s.blocks.crossSlot.data(), s.blocks.crossF.data(),
                           PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque,
-                          s.near.slots.data(), s.near.localEnd.data(), s.near.end.data(), s.near.builtAt.data(),
-                          nearSkin, laneChunk, gp, g, mu, lc};
+                          s.near.slots.data(), PF ? s.near.springs.data() : nullptr, s.near.localEnd.data(),
+                          s.near.end.data(), s.near.builtAt.data(), laneChunk, gp, g, mu, lc};
   const SideWallKernelData wd{cand,         wallFlags,     pos,    vel,  omega, p.radius.data(),
                               p.mass.data(), force,         torque, WF ? s.side.springs.data() : nullptr,
                               s.side.fz.data(), s.side.present(), kNearSide, s.side.radius,
                               s.cfg.contact.mu_wall, laneChunk, lc};
   auto pairBlock = [&kd](int b0, int b1) { pairForces<L, PF, Rot, U>(kd, b0, b1); };
-  auto nearBlock = [&kd](int b0, int b1) { buildNearEntries<PF, U>(kd, b0, b1); };
+  auto nearBlock = [&kd](int b0, int b1, double skin, NearSkinChooser::Counts& counts) {
+    buildNearEntries<PF, U>(kd, b0, b1, skin, counts);
+  };
+  auto writeBackSprings = [&kd](int b0, int b1) { writeBackNearSprings<PF>(kd, b0, b1); };
+  NearSkinChooser::Counts* nearCounts = s.nearCounts.data();
 
   RunResult result;
   auto body = [&](int tid) {
@@ -415,6 +434,14 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     };
     bool atForces = startAtForces;
     bool nearDue = s.near.dirty;
+    // Every thread makes the same choices of the second skin from the same numbers, each on
+    // its own copies (a thread still testing the moves must not see another's new bounds).
+    NearSkinChooser chooser = s.nearSkin;
+    double nearHalf2, listHalf2;
+    moveBounds(chooser.skin(), nearHalf2, listHalf2);
+    bool nearValid = !s.near.dirty;
+    int64_t nearAge = s.nearAge;
+    double nearSeen2 = s.nearSeen2;
     int64_t k = 0;
     bool rebuild = false, moved = false;
     // The half kick and drift of a step, and the largest squared move since the near build.
@@ -463,6 +490,12 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         double maxNear2 = 0;
         for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, threadMax[q * kPad]);
         nearDue = nearDue || maxNear2 > nearHalf2;
+        if (nearValid) {
+          ++nearAge;
+          nearSeen2 = maxNear2;
+        } else {
+          nearAge = -1;  // moves against positions of another numbering, or none
+        }
         sc.lap(s.times.drift);
         if (forced || reorderDue(stepsDone)) { rebuild = true; moved = forced; break; }
       }
@@ -473,6 +506,19 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         for (int i = m0; i < m1; ++i) md = std::max(md, norm2(pos[i] - buildPos[i]));
         // Its own slot: a thread still reading the near maxima must not see this.
         threadMax[tid * kPad + 1] = md;
+        // The second skin of the entries built now, from the last build's counts (read before
+        // the barrier, written after it).
+        if (nearAge > 0) {
+          NearSkinChooser::Counts last;
+          for (int q = 0; q < T; ++q) {
+            last.half += nearCounts[q].half;
+            last.same += nearCounts[q].same;
+            last.twice += nearCounts[q].twice;
+            last.listEntries += nearCounts[q].listEntries;
+          }
+          moveBounds(chooser.choose(last, nearSeen2, nearAge), nearHalf2, listHalf2);
+          nearAge = -1;  // chosen: a list build in between does not choose again
+        }
         sync();
         moved = false;
         for (int q = 0; q < T; ++q) moved = moved || threadMax[q * kPad + 1] > listHalf2;
@@ -480,7 +526,17 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         if (moved) { rebuild = true; break; }
         // Each thread its own grains: no barrier, since the forces of a grain read only its
         // own near entries (and the positions, which the drift's barrier made current).
-        for (int b = bFirst; b < bLast; ++b) nearBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
+        NearSkinChooser::Counts mine;
+        for (int b = bFirst; b < bLast; ++b) {
+          if (nearValid) writeBackSprings(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
+          nearBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1], chooser.skin(), mine);
+        }
+        nearCounts[tid] = mine;
+        if (tid == 0)
+          for (size_t q = T; q < s.nearCounts.size(); ++q) nearCounts[q] = {};
+        nearValid = true;
+        nearAge = 0;
+        nearSeen2 = 0;
         nearDue = false;
         if (tid == 0) ++s.times.nearBuilds;
         sc.lap(s.times.nearBuild);
@@ -505,12 +561,18 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       else gatherAndKick(std::false_type{});
       sc.lap(s.times.kick);
     }
+    // Outside the steps the list's springs are the springs (near_list.h).
+    if (nearValid)
+      for (int b = bFirst; b < bLast; ++b) writeBackSprings(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
     if (tid == 0) {
       s.time = t;
       s.steps = stepsDone;
       // Still due only if the region stopped before the forces (a list build follows, which
       // makes them due anyway) or ran no step.
       s.near.dirty = nearDue;
+      s.nearSkin = chooser;
+      s.nearAge = nearAge;
+      s.nearSeen2 = nearSeen2;
       result = {k, rebuild, moved};
     }
   };
@@ -590,6 +652,7 @@ Simulation::Simulation(const SceneConfig& config, const EngineAids& aids) : impl
   impl_->cfg = config;
   impl_->aids = aids;
   impl_->threadMax.assign(8 * config.threads, 0.0);
+  impl_->nearCounts.assign(config.threads, {});
   impl_->teams.setFreeCores(&freeCoresNow);
   impl_->teams.reset(config.threads, true);
   impl_->configure();
@@ -693,12 +756,23 @@ double Simulation::time() const { return impl_->time; }
 int64_t Simulation::stepCount() const { return impl_->steps; }
 int64_t Simulation::rebuildCount() const { return impl_->list.builds; }
 int64_t Simulation::neighborEntries() const { return static_cast<int64_t>(impl_->list.entries()); }
+int64_t Simulation::nearEntries() const {
+  const Impl& s = *impl_;
+  if (s.near.dirty) return 0;
+  int64_t n = 0;
+  for (int b = 0; b < ForceBlocks::kBlocks; ++b) {
+    const int b0 = s.blocks.blockStart[b], b1 = s.blocks.blockStart[b + 1];
+    if (b0 < b1) n += s.near.end[b1 - 1] - s.list.offsets[b0];
+  }
+  return n;
+}
 void Simulation::setMaxOverlapAllowed(double d) { impl_->maxOverlapAllowed = d; }
 void Simulation::setMaxSpeedAllowed(double v) { impl_->maxSpeedAllowed = v; }
 void Simulation::setThreads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   impl_->cfg.threads = threads;
   impl_->threadMax.assign(8 * threads, 0.0);
+  impl_->nearCounts.assign(threads, {});
   impl_->teams.reset(threads, impl_->adaptiveTeam);
 }
 void Simulation::setAdaptiveThreads(bool on) {
@@ -710,7 +784,11 @@ void Simulation::setStageTiming(bool on) {
   impl_->timing = on;
   impl_->times = {};
 }
-StageTimings Simulation::stageTimings() const { return impl_->times; }
+StageTimings Simulation::stageTimings() const {
+  StageTimings t = impl_->times;
+  t.nearSkin = impl_->nearSkin.skin();
+  return t;
+}
 
 size_t Simulation::memoryBytes() const {
   const Impl& s = *impl_;

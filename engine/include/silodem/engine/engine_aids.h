@@ -9,6 +9,9 @@ struct EngineAids {
   // At most this many entries a chunk in the kernels' lane passes (pair_kernel.h; 0: their own
   // 128): the bits must not depend on where an entry falls, in vector lanes or not.
   int laneChunk = 0;
+  // A fixed second skin, d (near_list.h; 0: chosen at each near build, near_skin.h): the bits
+  // must not depend on it.
+  double nearSkin = 0;
   // Work the scene does not need (`silodem bench --savings`), done anyway to measure what
   // skipping it saves.
   struct ExtraWork {

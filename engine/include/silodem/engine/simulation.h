@@ -25,11 +25,11 @@ struct SceneConfig {
   int threads = 1;             // OpenMP threads step() may use (see Simulation::setThreads)
 };
 
-// The second skin, d: each step tests only the listed pairs within it (engine/README.md). It
-// changes no result, only the speed; capped at SceneConfig::skin. Small enough to drop most
-// untouching pairs of a pile at rest, large enough that grains falling at a few d/tau rebuild
-// the near entries only every 10 to 20 steps. 0.05, 0.02, 0.01 and 0.005 d were timed: 0.02
-// and below were alike, and 0.05 slower at rest.
+// The widest second skin, d: each step tests only the listed pairs within it (engine/README.md).
+// It changes no result, only the speed; capped at SceneConfig::skin. Wide enough that grains
+// falling at a few d/tau rebuild the near entries only every 10 to 20 steps. At each near build
+// the engine halves or doubles it, down to a sixteenth, as the counts of pairs and the grains'
+// moves say is cheaper (engine/src/near_skin.h): a pile at rest runs narrower.
 inline constexpr double kNearSkin = 0.02;
 
 // A contact as seen from outside the engine, for stress, zeta and wall measurements.
@@ -82,6 +82,7 @@ struct EngineState {
 struct StageTimings {
   double drift = 0, rebuild = 0, nearBuild = 0, pairForces = 0, walls = 0, kick = 0, checks = 0;
   int64_t steps = 0, rebuilds = 0, nearBuilds = 0;
+  double nearSkin = 0;  // d: the second skin's width in force when read (engine/src/near_skin.h)
 };
 
 struct NumericalError {
@@ -129,6 +130,7 @@ class Simulation {
   int64_t stepCount() const;
   int64_t rebuildCount() const;
   int64_t neighborEntries() const;
+  int64_t nearEntries() const;  // the list's entries within the second skin at its last build
   Observables observe() const;
   std::vector<ContactRecord> contacts() const;
   double elasticEnergy() const;        // sum of spring energies in contacts, mgd

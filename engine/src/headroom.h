@@ -1,0 +1,15 @@
+#pragma once
+// Resizing the list-sized arrays. A plain resize past the capacity doubles it, and the lists
+// grow by a few entries at a time as a pile settles: the first such build would hold twice the
+// memory for good. Here the room taken is a sixteenth more than asked.
+#include <cstddef>
+
+namespace silodem {
+
+template <class V>
+void resizeWithHeadroom(V& v, size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 16);
+  v.resize(n);
+}
+
+}  // namespace silodem
