@@ -108,6 +108,7 @@ struct Simulation::Impl {
   RunFn runFn = nullptr;
 
   void configure();
+  void resetNearSkin();  // the second skin's width back to its start (near_skin.h)
   void classify();
   void ensureSizes();
   void rebuild(bool reorder, bool fromNow);
@@ -139,11 +140,7 @@ void Simulation::Impl::configure() {
   list.listImmobilePairs = aids.extraWork.immobilePairs;
   side.radius = cfg.cylinderRadius;
   floor.exists = cfg.hasFloor;
-  // The second skin no wider than the list's own (with skin 0 both are empty); as wide as the
-  // list's, the near entries are all of them.
-  if (aids.extraWork.farPairs) nearSkin.reset(cfg.skin, cfg.skin);
-  else if (aids.nearSkin > 0) nearSkin.reset(std::min(cfg.skin, aids.nearSkin), std::min(cfg.skin, aids.nearSkin));
-  else nearSkin.reset(std::min(cfg.skin, kNearSkin) / NearSkinChooser::kNarrowing, std::min(cfg.skin, kNearSkin));
+  resetNearSkin();
   floor.z = cfg.floorZ;
   classify();
 }
@@ -198,6 +195,17 @@ void Simulation::Impl::ensureSizes() {
 // (and whenever particles were added). A fixed schedule, not the builds the skin triggers:
 // the force sums depend on the particle order, so a schedule that did not depend on the skin
 // (or on forced rebuilds) keeps the trajectory independent of both, bit for bit.
+void Simulation::Impl::resetNearSkin() {
+  // The second skin no wider than the list's own (with skin 0 both are empty); as wide as the
+  // list's, the near entries are all of them.
+  if (aids.extraWork.farPairs) nearSkin.reset(cfg.skin, cfg.skin);
+  else if (aids.nearSkin > 0) nearSkin.reset(std::min(cfg.skin, aids.nearSkin), std::min(cfg.skin, aids.nearSkin));
+  else nearSkin.reset(std::min(cfg.skin, kNearSkin) / NearSkinChooser::kNarrowing, std::min(cfg.skin, kNearSkin));
+  nearAge = -1;
+  nearSeen2 = 0;
+  std::fill(nearCounts.begin(), nearCounts.end(), NearSkinChooser::Counts{});
+}
+
 bool Simulation::Impl::reorderDue(int64_t step) { return step % kReorderEvery == 0; }
 
 void Simulation::Impl::reorderParticles() {
@@ -507,10 +515,11 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         // Its own slot: a thread still reading the near maxima must not see this.
         threadMax[tid * kPad + 1] = md;
         // The second skin of the entries built now, from the last build's counts (read before
-        // the barrier, written after it).
+        // the barrier, written after it). Every slot: the last build may have run on a larger
+        // team (the slots it did not use are zero).
         if (nearAge > 0) {
           NearSkinChooser::Counts last;
-          for (int q = 0; q < T; ++q) {
+          for (size_t q = 0; q < s.nearCounts.size(); ++q) {
             last.half += nearCounts[q].half;
             last.same += nearCounts[q].same;
             last.twice += nearCounts[q].twice;
@@ -997,6 +1006,9 @@ void Simulation::loadState(const EngineState& st) {
   s.programStart = st.programStart;
   s.program = st.program;
   s.steps = st.stepCount;
+  // The second skin's width starts afresh, as in a new run from this state: the widths of a
+  // resumed run are those of any run started from its checkpoint (no result depends on them).
+  s.resetNearSkin();
   s.side.springs.clear();
   s.floor.springs.clear();
   s.ensureSizes();
