@@ -34,21 +34,20 @@ struct NearList {
   // and at the end of each run of steps, so that outside the steps the list's springs are the
   // springs.
   std::vector<Vec3> springs;
-  std::vector<int32_t> localEnd, end;  // per particle: end of its in-block entries, of all
+  std::vector<int32_t> end;            // per particle: end of its entries
   std::vector<Vec3> builtAt;           // positions at the near build
   bool dirty = true;                   // the Verlet list changed: build before the next forces
 
   void resize(size_t entries, size_t particles, bool withSprings) {
     resizeWithHeadroom(slots, entries);
     resizeWithHeadroom(springs, withSprings ? entries : 0);
-    localEnd.resize(particles);
     end.resize(particles);
     builtAt.resize(particles);
     dirty = true;
   }
   size_t bytes() const {
     return slots.capacity() * sizeof(NearEntry) + springs.capacity() * sizeof(Vec3) +
-           (localEnd.capacity() + end.capacity()) * 4 + builtAt.capacity() * sizeof(Vec3);
+           end.capacity() * 4 + builtAt.capacity() * sizeof(Vec3);
   }
 };
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "contact_law.h"
@@ -32,6 +33,28 @@ inline Vec3 laneForce(const Lanes& ln, int q) {
   else return ln.fn[q] * Vec3{ln.ux[q], ln.uy[q], ln.uz[q]};
 }
 
+// a + s v with one rounding where the processor fuses multiply and add (the compiler then
+// contracts such sums too), else with two, as the compiler would compute it.
+inline Vec3 fusedMultiplyAdd(double s, Vec3 v, Vec3 a) {
+#ifdef __FP_FAST_FMA
+  return {std::fma(s, v.x, a.x), std::fma(s, v.y, a.y), std::fma(s, v.z, a.z)};
+#else
+  return a + s * v;
+#endif
+}
+
+// v where the mask is all ones, +0 where it is zero: exact, and without a branch.
+inline Vec3 maskedVec(Vec3 v, uint64_t mask) {
+  auto m = [mask](double x) {
+    uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    b &= mask;
+    std::memcpy(&x, &b, sizeof b);
+    return x;
+  };
+  return {m(v.x), m(v.y), m(v.z)};
+}
+
 struct PairKernelData {
   const int32_t* off;
   const int32_t* partner;
@@ -47,7 +70,6 @@ struct PairKernelData {
   Vec3* torque;
   NearEntry* near;
   Vec3* nearSpring;  // with friction: the near entries' springs (near_list.h)
-  int32_t* nearLocalEnd;
   int32_t* nearEnd;
   Vec3* nearBuiltAt;
   int laneChunk;  // entries a chunk of the lane passes, 1 to kLaneChunk
@@ -108,7 +130,6 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
       return false;
     };
     for (int e = off[i]; e < split; ++e) keep(e);
-    kd.nearLocalEnd[i] = q;
     for (int e = split; e < eEnd; ++e) {
       if (keep(e)) continue;
       cf[e] = {};
@@ -131,11 +152,13 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
 //   A. gather, entry by entry: the separation, the relative velocity, the spring;
 //   B. the contact law over the chunk's entries, each independent of the others, so the
 //      processor overlaps them (and the compiler may run them in vector lanes);
-//   C. the forces added up, grain by grain and entry by entry, in the order of the list.
+//   C. the forces added up, entry by entry in the order of the list, with no branch where a
+//      grain's entries end: each grain's own sum goes to `ownF`/`ownT` (scratch of the
+//      block's size, zero between blocks), added to its force when the block is done.
 // Every quantity is computed by the same operations as in one pass, and every sum keeps its
 // terms and their order: the bits are those of a single pass over the entries.
 template <NormalLaw L, bool PF, bool Rot, bool U>
-inline void pairForces(const PairKernelData& kd, int b0, int b1) {
+inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restrict ownF, Vec3* __restrict ownT) {
   constexpr int kBatch = kLaneChunk;
   const int chunk = kd.laneChunk;
   const int32_t* __restrict off = kd.off;
@@ -150,7 +173,6 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
   Vec3* __restrict force = kd.force;
   Vec3* __restrict torque = kd.torque;
   const NearEntry* __restrict near = kd.near;
-  const int32_t* __restrict nearLocalEnd = kd.nearLocalEnd;
   const int32_t* __restrict nearEnd = kd.nearEnd;
   const GrainProperties gp = kd.grains;
   const int nMob = gp.nMobile;
@@ -177,12 +199,12 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
     alignas(64) double fn[kBatch], ux[kBatch], uy[kBatch], uz[kBatch];  // no friction: F_n, n
     bool touch[kBatch];
   } ln;
-  // The block's near entries are [off[b0], qEnd); pass A goes on at qa; pass C at grain ic,
-  // near slot tc, with the sums of that grain so far.
+  // The block's near entries are [off[b0], qEnd); pass A goes on at qa; pass C at near slot
+  // tc, with the sums of grain `owner` so far.
   const int qBegin = b0 < b1 ? off[b0] : 0, qEnd = b0 < b1 ? nearEnd[b1 - 1] : 0;
-  int qa = qBegin, ic = b0, tc = qBegin;
+  int qa = qBegin, tc = qBegin, owner = -1;
   Vec3 Fi{}, Ti{};
-  while (ic < b1) {
+  while (qa < qEnd) {
     // A. Gather the chunk's near entries.
     const int n = std::min(chunk, qEnd - qa);
     for (int l = 0; l < n; ++l) {
@@ -237,58 +259,75 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1) {
         ln.sx[l] = sh.x; ln.sy[l] = sh.y; ln.sz[l] = sh.z;
       }
     }
-    // C. The sums, in the list's order; a grain's sums are added when its entries are done.
-    for (int q = 0; ic < b1;) {
-      if (tc == nearEnd[ic]) {
-        force[ic] += Fi;
-        if constexpr (Rot) torque[ic] += Ti;
-        Fi = {};
-        Ti = {};
-        ++ic;
+    // C. The sums, in the list's order, entry by entry. A grain's own sum runs from its first
+    // entry on and is stored after each (the last store is the whole sum); it is added to the
+    // grain's force once the block is done, which gives the bits of adding it at the grain's
+    // last entry: only grains of lower index have this grain as partner (a half list), and
+    // their entries come first.
+    for (int q = 0; q < n; ++q, ++tc) {
+      const NearEntry ne = near[tc];
+      const int i = ne.owner, j = ne.partner;
+      // Without a branch: where a grain's entries end depends on the packing, and at a branch
+      // the processor would miss about once a grain.
+      const uint64_t keep = i == owner ? ~uint64_t{0} : 0;
+      owner = i;
+      Fi = maskedVec(Fi, keep);
+      if constexpr (PF) Ti = maskedVec(Ti, keep);
+      if (!ln.touch[q]) {
+        if constexpr (PF) spring[tc] = {};
+        if (j >= b1) {
+          const int slot = crossSlot[i] - crossBegin[i] + ne.entry;
+          crossF[slot] = {};
+          if constexpr (PF) crossT[slot] = {};
+        }
         continue;
       }
-      if (q == n) break;
-      const double ai = gp.radiusOf<U>(ic);
-      const int split = crossBegin[ic];
-      Vec3* __restrict cf = crossF + (crossSlot[ic] - split);
-      Vec3* __restrict ct = PF ? crossT + (crossSlot[ic] - split) : nullptr;
-      const int tLocal = std::min(nearLocalEnd[ic], tc + (n - q));
-      for (; tc < tLocal; ++tc, ++q) {
-        const int j = near[tc].partner;
-        if (!ln.touch[q]) {
-          if constexpr (PF) spring[tc] = {};
-          continue;
+      if (j < b1) {
+        if constexpr (PF) {
+          const Vec3 f = laneForce<PF>(ln, q);
+          Fi += f;
+          force[j] -= f;
+        } else {
+          // Without friction one pass fused the normal force's product into both sums here
+          // (its only uses); said outright, so that the compiler cannot share one rounded
+          // product with the branch below, whose store needs it rounded.
+          const double fn = ln.fn[q];
+          const Vec3 u{ln.ux[q], ln.uy[q], ln.uz[q]};
+          Fi = fusedMultiplyAdd(fn, u, Fi);
+          force[j] = fusedMultiplyAdd(-fn, u, force[j]);
         }
-        const Vec3 f = laneForce<PF>(ln, q);
-        Fi += f;
-        force[j] -= f;
+        ownF[i - b0] = Fi;
         if constexpr (PF) {
           const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
           spring[tc] = {ln.sx[q], ln.sy[q], ln.sz[q]};
-          Ti -= ai * nxFt;
+          Ti -= gp.radiusOf<U>(i) * nxFt;
+          ownT[i - b0] = Ti;
           torque[j] -= gp.radiusOf<U>(j) * nxFt;
         }
-      }
-      if (tc < nearLocalEnd[ic]) break;  // the chunk ended inside the grain's local entries
-      const int tEnd = std::min(nearEnd[ic], tc + (n - q));
-      for (; tc < tEnd; ++tc, ++q) {
-        const int e = near[tc].entry;
-        if (!ln.touch[q]) {
-          if constexpr (PF) spring[tc] = {};
-          cf[e] = {};
-          if constexpr (PF) ct[e] = {};
-          continue;
-        }
+      } else {
+        const int slot = crossSlot[i] - crossBegin[i] + ne.entry;
         const Vec3 f = laneForce<PF>(ln, q);
         Fi += f;
-        cf[e] = f;
+        ownF[i - b0] = Fi;
+        crossF[slot] = f;
         if constexpr (PF) {
           const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
           spring[tc] = {ln.sx[q], ln.sy[q], ln.sz[q]};
-          Ti -= ai * nxFt;
-          ct[e] = nxFt;
+          Ti -= gp.radiusOf<U>(i) * nxFt;
+          ownT[i - b0] = Ti;
+          crossT[slot] = nxFt;
         }
       }
+    }
+  }
+  // The grains' own sums (zero for a grain without touching entries, as a sum of no terms),
+  // and the scratch cleared for the next block.
+  for (int i = b0; i < b1; ++i) {
+    force[i] += ownF[i - b0];
+    ownF[i - b0] = {};
+    if constexpr (Rot) {
+      torque[i] += ownT[i - b0];
+      ownT[i - b0] = {};
     }
   }
 }

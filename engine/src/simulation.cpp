@@ -15,6 +15,7 @@
 #include "free_cores.h"
 #include "near_list.h"
 #include "near_skin.h"
+#include "headroom.h"
 #include "neighbor_list.h"
 #include "pair_kernel.h"
 #include "side_wall_kernel.h"
@@ -74,6 +75,7 @@ struct Simulation::Impl {
   int64_t nearAge = -1;
   double nearSeen2 = 0;
   std::vector<NearSkinChooser::Counts> nearCounts;  // per thread, of its blocks at the near build
+  std::vector<Vec3> ownSums;  // per thread, the pair stage's scratch (pair_kernel.h), all zero
   CylinderWall side;  // its springs and last vertical forces per slot (walls.h)
   PlaneWall floor;
   std::vector<int32_t> wallCand;             // slots that may touch a wall before the next build
@@ -411,13 +413,23 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const PairKernelData kd{s.list.offsets.data(), s.list.partner.data(), PF ? s.list.shear.data() : nullptr,
                           s.blocks.crossBegin.data(), s.blocks.crossSlot.data(), s.blocks.crossF.data(),
                           PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque,
-                          s.near.slots.data(), PF ? s.near.springs.data() : nullptr, s.near.localEnd.data(),
+                          s.near.slots.data(), PF ? s.near.springs.data() : nullptr,
                           s.near.end.data(), s.near.builtAt.data(), laneChunk, gp, g, mu, lc};
   const SideWallKernelData wd{cand,         wallFlags,     pos,    vel,  omega, p.radius.data(),
                               p.mass.data(), force,         torque, WF ? s.side.springs.data() : nullptr,
                               s.side.fz.data(), s.side.present(), kNearSide, s.side.radius,
                               s.cfg.contact.mu_wall, laneChunk, lc};
-  auto pairBlock = [&kd](int b0, int b1) { pairForces<L, PF, Rot, U>(kd, b0, b1); };
+  // Per thread, the own sums of a block's grains (pair_kernel.h), zero between blocks.
+  int maxBlock = 0;
+  for (int b = 0; b < ForceBlocks::kBlocks; ++b)
+    maxBlock = std::max(maxBlock, s.blocks.blockStart[b + 1] - s.blocks.blockStart[b]);
+  const size_t ownPerThread = 2 * static_cast<size_t>(maxBlock);
+  if (s.ownSums.size() < ownPerThread * T) resizeWithHeadroom(s.ownSums, ownPerThread * T);
+  Vec3* ownSums = s.ownSums.data();
+  auto pairBlock = [&kd, ownSums, ownPerThread, maxBlock](int tid, int b0, int b1) {
+    Vec3* own = ownSums + tid * ownPerThread;
+    pairForces<L, PF, Rot, U>(kd, b0, b1, own, own + maxBlock);
+  };
   auto nearBlock = [&kd](int b0, int b1, double skin, NearSkinChooser::Counts& counts) {
     buildNearEntries<PF, U>(kd, b0, b1, skin, counts);
   };
@@ -552,7 +564,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       }
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
-      for (int b = bFirst; b < bLast; ++b) pairBlock(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
+      for (int b = bFirst; b < bLast; ++b) pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
       sync();
       sc.lap(s.times.pairForces);
       // Block by block, so that a candidate's lane does not depend on the team.
@@ -809,7 +821,7 @@ size_t Simulation::memoryBytes() const {
          vb(a->invMass) + vb(a->invInertia) + vb(a->immobile) + vb(a->mass) + vb(a->id);
   b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
-       vb(s.seeds_.partner) + vb(s.seeds_.shear);
+       vb(s.seeds_.partner) + vb(s.seeds_.shear) + vb(s.ownSums);
   return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes();
 }
 
