@@ -29,6 +29,13 @@ class NearSkinChooser {
   struct Counts {
     int64_t half = 0, same = 0, twice = 0;
     int64_t listEntries = 0;
+    Counts& operator+=(const Counts& o) {
+      half += o.half;
+      same += o.same;
+      twice += o.twice;
+      listEntries += o.listEntries;
+      return *this;
+    }
   };
 
   // The narrowest skin tried is the widest over this: the near entries are then the touching

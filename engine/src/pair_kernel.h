@@ -282,11 +282,21 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restric
         }
         continue;
       }
+      // The parts every touching pair has, then the partner's side: the grain in this block,
+      // or the cross slot of a grain in a later one.
+      Vec3 nxFt{};
+      if constexpr (PF) {
+        nxFt = {ln.tx[q], ln.ty[q], ln.tz[q]};
+        spring[tc] = {ln.sx[q], ln.sy[q], ln.sz[q]};
+        Ti -= gp.radiusOf<U>(i) * nxFt;
+        ownT[i - b0] = Ti;
+      }
       if (j < b1) {
         if constexpr (PF) {
           const Vec3 f = laneForce<PF>(ln, q);
           Fi += f;
           force[j] -= f;
+          torque[j] -= gp.radiusOf<U>(j) * nxFt;
         } else {
           // Without friction one pass fused the normal force's product into both sums here
           // (its only uses); said outright, so that the compiler cannot share one rounded
@@ -296,28 +306,14 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restric
           Fi = fusedMultiplyAdd(fn, u, Fi);
           force[j] = fusedMultiplyAdd(-fn, u, force[j]);
         }
-        ownF[i - b0] = Fi;
-        if constexpr (PF) {
-          const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
-          spring[tc] = {ln.sx[q], ln.sy[q], ln.sz[q]};
-          Ti -= gp.radiusOf<U>(i) * nxFt;
-          ownT[i - b0] = Ti;
-          torque[j] -= gp.radiusOf<U>(j) * nxFt;
-        }
       } else {
         const int slot = crossSlot[i] - crossBegin[i] + ne.entry;
         const Vec3 f = laneForce<PF>(ln, q);
         Fi += f;
-        ownF[i - b0] = Fi;
         crossF[slot] = f;
-        if constexpr (PF) {
-          const Vec3 nxFt{ln.tx[q], ln.ty[q], ln.tz[q]};
-          spring[tc] = {ln.sx[q], ln.sy[q], ln.sz[q]};
-          Ti -= gp.radiusOf<U>(i) * nxFt;
-          ownT[i - b0] = Ti;
-          crossT[slot] = nxFt;
-        }
+        if constexpr (PF) crossT[slot] = nxFt;
       }
+      ownF[i - b0] = Fi;
     }
   }
   // The grains' own sums (zero for a grain without touching entries, as a sum of no terms),

@@ -142,8 +142,8 @@ void Simulation::Impl::configure() {
   list.listImmobilePairs = aids.extraWork.immobilePairs;
   side.radius = cfg.cylinderRadius;
   floor.exists = cfg.hasFloor;
-  resetNearSkin();
   floor.z = cfg.floorZ;
+  resetNearSkin();
   classify();
 }
 
@@ -193,21 +193,22 @@ void Simulation::Impl::ensureSizes() {
   wallFlags.resize(n);
 }
 
-// The particles are put in spatial order at a list build forced every kReorderEvery steps
-// (and whenever particles were added). A fixed schedule, not the builds the skin triggers:
-// the force sums depend on the particle order, so a schedule that did not depend on the skin
-// (or on forced rebuilds) keeps the trajectory independent of both, bit for bit.
 void Simulation::Impl::resetNearSkin() {
   // The second skin no wider than the list's own (with skin 0 both are empty); as wide as the
   // list's, the near entries are all of them.
-  if (aids.extraWork.farPairs) nearSkin.reset(cfg.skin, cfg.skin);
-  else if (aids.nearSkin > 0) nearSkin.reset(std::min(cfg.skin, aids.nearSkin), std::min(cfg.skin, aids.nearSkin));
-  else nearSkin.reset(std::min(cfg.skin, kNearSkin) / NearSkinChooser::kNarrowing, std::min(cfg.skin, kNearSkin));
+  const double fixed = aids.extraWork.farPairs ? cfg.skin : std::min(cfg.skin, aids.nearSkin);
+  const double widest = std::min(cfg.skin, kNearSkin);
+  if (aids.extraWork.farPairs || aids.nearSkin > 0) nearSkin.reset(fixed, fixed);
+  else nearSkin.reset(widest / NearSkinChooser::kNarrowing, widest);
   nearAge = -1;
   nearSeen2 = 0;
   std::fill(nearCounts.begin(), nearCounts.end(), NearSkinChooser::Counts{});
 }
 
+// The particles are put in spatial order at a list build forced every kReorderEvery steps
+// (and whenever particles were added). A fixed schedule, not the builds the skin triggers:
+// the force sums depend on the particle order, so a schedule that did not depend on the skin
+// (or on forced rebuilds) keeps the trajectory independent of both, bit for bit.
 bool Simulation::Impl::reorderDue(int64_t step) { return step % kReorderEvery == 0; }
 
 void Simulation::Impl::reorderParticles() {
@@ -373,8 +374,6 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const int T = std::min(s.team, ForceBlocks::kBlocks);
   const int nMob = s.nMobile;
   const double dt = s.cfg.dt, half = 0.5 * dt;
-  // The second skin (near_list.h), no wider than the list's own (with skin 0 both are empty);
-  // as wide as the list's, the near entries are all of them.
   // Each step checks only the moves since the near build, against half the second skin (less
   // a hair, so that the bound on how close a left-out pair can come holds with the rounding
   // of the distances). The list's own moves are checked at near builds only: a list that
@@ -531,12 +530,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         // team (the slots it did not use are zero).
         if (nearAge > 0) {
           NearSkinChooser::Counts last;
-          for (size_t q = 0; q < s.nearCounts.size(); ++q) {
-            last.half += nearCounts[q].half;
-            last.same += nearCounts[q].same;
-            last.twice += nearCounts[q].twice;
-            last.listEntries += nearCounts[q].listEntries;
-          }
+          for (size_t q = 0; q < s.nearCounts.size(); ++q) last += nearCounts[q];
           moveBounds(chooser.choose(last, nearSeen2, nearAge), nearHalf2, listHalf2);
           nearAge = -1;  // chosen: a list build in between does not choose again
         }
