@@ -20,6 +20,7 @@
 #include "pair_kernel.h"
 #include "side_wall_kernel.h"
 #include "spatial_order.h"
+#include "thread_pages.h"
 #include "stage_clock.h"
 #include "team_chooser.h"
 #include "walls.h"
@@ -75,13 +76,13 @@ struct Simulation::Impl {
   int64_t nearAge = -1;
   double nearSeen2 = 0;
   std::vector<NearSkinChooser::Counts> nearCounts;  // per thread, of its blocks at the near build
-  std::vector<Vec3> ownSums;  // per thread, the pair stage's scratch (pair_kernel.h), all zero
+  ThreadPages<Vec3> ownSums;  // per thread, the pair stage's scratch (pair_kernel.h), all zero
   CylinderWall side;  // its springs and last vertical forces per slot (walls.h)
   PlaneWall floor;
   std::vector<int32_t> wallCand;             // slots that may touch a wall before the next build
   std::vector<uint8_t> wallFlags;            // per slot: kNearSide | kNearFloor
   int32_t candStart[ForceBlocks::kBlocks + 1] = {};  // first candidate of each block
-  std::vector<double> threadMax;             // per-thread scratch of the step
+  ThreadPages<double> threadMax;             // per thread: the largest moves of the step
   WallProgram program;
   double programStart = 0;
   double time = 0;
@@ -369,7 +370,6 @@ inline void Simulation::Impl::floorContact(int i, uint8_t near, Vec3& F, Vec3& T
 template <NormalLaw L, bool PF, bool WF, bool RotAlways, bool U>
 Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps, bool startAtForces) {
   constexpr bool Rot = PF || WF || RotAlways;  // without friction no torque can arise
-  constexpr int kPad = 8;
   ParticleArrays& p = s.p;
   const int T = std::min(s.team, ForceBlocks::kBlocks);
   const int nMob = s.nMobile;
@@ -406,7 +406,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const Vec3* nearBuiltAt = s.near.builtAt.data();
   const int32_t* __restrict cand = s.wallCand.data();
   const uint8_t* __restrict wallFlags = s.wallFlags.data();
-  double* threadMax = s.threadMax.data();
+  // Slot 0: the largest squared move since the near build; 1: since the list build.
+  auto maxOf = [&s](int q) { return s.threadMax.region(q); };
   const GrainProperties gp{p.radius.data(), p.invMass.data(), p.invInertia.data(), p.mass.data(), nMob,
                            s.uRadius,       s.uMass,          s.uInvMass,          s.uInvInertia};
   const PairKernelData kd{s.list.offsets.data(), s.list.partner.data(), PF ? s.list.shear.data() : nullptr,
@@ -422,11 +423,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   int maxBlock = 0;
   for (int b = 0; b < ForceBlocks::kBlocks; ++b)
     maxBlock = std::max(maxBlock, s.blocks.blockStart[b + 1] - s.blocks.blockStart[b]);
-  const size_t ownPerThread = 2 * static_cast<size_t>(maxBlock);
-  if (s.ownSums.size() < ownPerThread * T) resizeWithHeadroom(s.ownSums, ownPerThread * T);
-  Vec3* ownSums = s.ownSums.data();
-  auto pairBlock = [&kd, ownSums, ownPerThread, maxBlock](int tid, int b0, int b1) {
-    Vec3* own = ownSums + tid * ownPerThread;
+  s.ownSums.reserve(T, 2 * static_cast<size_t>(maxBlock));
+  auto pairBlock = [&kd, &s, maxBlock](int tid, int b0, int b1) {
+    Vec3* own = s.ownSums.region(tid);
     pairForces<L, PF, Rot, U>(kd, b0, b1, own, own + maxBlock);
   };
   auto nearBlock = [&kd](int b0, int b1, double skin, NearSkinChooser::Counts& counts) {
@@ -502,12 +501,12 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
           mdNear = 0;
           for (int i = m0; i < m1; ++i) halfKickAndDrift(i, force[i], Rot ? torque[i] : Vec3{}, mdNear);
         }
-        threadMax[tid * kPad] = mdNear;
+        maxOf(tid)[0] = mdNear;
         t += dt;
         ++stepsDone;
         sync();
         double maxNear2 = 0;
-        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, threadMax[q * kPad]);
+        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, maxOf(q)[0]);
         nearDue = nearDue || maxNear2 > nearHalf2;
         if (nearValid) {
           ++nearAge;
@@ -524,7 +523,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         double md = 0;
         for (int i = m0; i < m1; ++i) md = std::max(md, norm2(pos[i] - buildPos[i]));
         // Its own slot: a thread still reading the near maxima must not see this.
-        threadMax[tid * kPad + 1] = md;
+        maxOf(tid)[1] = md;
         // The second skin of the entries built now, from the last build's counts (read before
         // the barrier, written after it). Every slot: the last build may have run on a larger
         // team (the slots it did not use are zero).
@@ -536,7 +535,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         }
         sync();
         moved = false;
-        for (int q = 0; q < T; ++q) moved = moved || threadMax[q * kPad + 1] > listHalf2;
+        for (int q = 0; q < T; ++q) moved = moved || maxOf(q)[1] > listHalf2;
         sc.lap(s.times.drift);
         if (moved) { rebuild = true; break; }
         // Each thread its own grains: no barrier, since the forces of a grain read only its
@@ -666,7 +665,7 @@ Simulation::Simulation(const SceneConfig& config, const EngineAids& aids) : impl
   if (config.threads < 1) throw std::invalid_argument("SceneConfig.threads must be >= 1");
   impl_->cfg = config;
   impl_->aids = aids;
-  impl_->threadMax.assign(8 * config.threads, 0.0);
+  impl_->threadMax.reserve(config.threads, 2);
   impl_->nearCounts.assign(config.threads, {});
   impl_->teams.setFreeCores(&freeCoresNow);
   impl_->teams.reset(config.threads, true);
@@ -786,7 +785,7 @@ void Simulation::setMaxSpeedAllowed(double v) { impl_->maxSpeedAllowed = v; }
 void Simulation::setThreads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   impl_->cfg.threads = threads;
-  impl_->threadMax.assign(8 * threads, 0.0);
+  impl_->threadMax.reserve(threads, 2);
   impl_->nearCounts.assign(threads, {});
   impl_->teams.reset(threads, impl_->adaptiveTeam);
 }
@@ -815,7 +814,7 @@ size_t Simulation::memoryBytes() const {
          vb(a->invMass) + vb(a->invInertia) + vb(a->immobile) + vb(a->mass) + vb(a->id);
   b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
-       vb(s.seeds_.partner) + vb(s.seeds_.shear) + vb(s.ownSums);
+       vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes();
   return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes();
 }
 
