@@ -475,7 +475,12 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     double mdNear = 0;
     auto gatherAndKick = [&](auto driftTag) {
       constexpr bool Drift = decltype(driftTag)::value;
-      for (int i = r0; i < r1; ++i) {
+      // The base grains' forces move nothing; only the observers read them, after the region.
+      // They are gathered at its last step only (from the same slots, in the same order): at
+      // every step the thread holding the base would read the lines the bottom layer's thread
+      // has just written, a cache miss each from the other core.
+      const int gatherEnd = Drift ? m1 : r1;
+      for (int i = r0; i < gatherEnd; ++i) {
         Vec3 F = force[i], Tq{};
         if constexpr (Rot) Tq = torque[i];
         const double ai = gp.radiusOf<U>(i);
