@@ -20,6 +20,7 @@
 #include "pair_kernel.h"
 #include "side_wall_kernel.h"
 #include "spatial_order.h"
+#include "step_flags.h"
 #include "thread_pages.h"
 #include "stage_clock.h"
 #include "team_chooser.h"
@@ -83,6 +84,7 @@ struct Simulation::Impl {
   std::vector<uint8_t> wallFlags;            // per slot: kNearSide | kNearFloor
   int32_t candStart[ForceBlocks::kBlocks + 1] = {};  // first candidate of each block
   ThreadPages<double> threadMax;             // per thread: the largest moves of the step
+  StepFlags pairDone;                        // per thread: the last step of its pair forces
   WallProgram program;
   double programStart = 0;
   double time = 0;
@@ -360,13 +362,19 @@ inline void Simulation::Impl::floorContact(int i, uint8_t near, Vec3& F, Vec3& T
 //      the next check the region is left to rebuild the list; else each thread rebuilds the
 //      near entries of its blocks (near_list.h);
 //   3. pair forces of its blocks over their near entries (Newton's third law inside a block,
-//      the cross buffer across); barrier;
-//   4. wall forces of its wall candidates, the cross-buffer gather and the second half kick,
-//      in the same pass as step 1 of the next step (unless the region ends there).
+//      the cross buffer across), then its flag raised;
+//   4. wall forces of its wall candidates; a wait for the flags of the earlier threads alone;
+//      the cross-buffer gather and the second half kick, in the same pass as step 1 of the
+//      next step (unless the region ends there).
+// Step 4 needs the pair forces of earlier threads only: a grain's cross slots are written by
+// grains of lower index (a half list), and its drift must wait for the earlier threads that
+// read its position, for the same reason. Later threads neither write what it reads nor read
+// what it writes until the next barrier. So the first thread never waits at step 4, and a
+// thread whose pair forces took longer has the later threads' walls and kicks overlap them.
 // Step 4 touches only the thread's own grains and step 1 of the next step too, so no barrier
-// is needed between them: two barriers a step, three when the near entries are rebuilt. No
-// atomics anywhere, and every sum runs in an order fixed by the blocks and the list, so the
-// result is bit-identical for any thread count.
+// is needed between them: one barrier a step, two when the near entries are rebuilt. No
+// atomic read-modify-writes, and every sum runs in an order fixed by the blocks and the list,
+// so the result is bit-identical for any thread count.
 template <NormalLaw L, bool PF, bool WF, bool RotAlways, bool U>
 Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps, bool startAtForces) {
   constexpr bool Rot = PF || WF || RotAlways;  // without friction no torque can arise
@@ -406,7 +414,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const Vec3* nearBuiltAt = s.near.builtAt.data();
   const int32_t* __restrict cand = s.wallCand.data();
   const uint8_t* __restrict wallFlags = s.wallFlags.data();
-  // Slot 0: the largest squared move since the near build; 1: since the list build.
+  // Slots 0 and 1: the largest squared move since the near build, at even and odd steps (a
+  // thread that needs no one at step 4 can write the next step's before a slower one has read
+  // this step's); 2: since the list build, at near builds.
   auto maxOf = [&s](int q) { return s.threadMax.region(q); };
   const GrainProperties gp{p.radius.data(), p.invMass.data(), p.invInertia.data(), p.mass.data(), nMob,
                            s.uRadius,       s.uMass,          s.uInvMass,          s.uInvInertia};
@@ -506,12 +516,12 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
           mdNear = 0;
           for (int i = m0; i < m1; ++i) halfKickAndDrift(i, force[i], Rot ? torque[i] : Vec3{}, mdNear);
         }
-        maxOf(tid)[0] = mdNear;
+        maxOf(tid)[stepsDone & 1] = mdNear;
         t += dt;
         ++stepsDone;
         sync();
         double maxNear2 = 0;
-        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, maxOf(q)[0]);
+        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, maxOf(q)[(stepsDone - 1) & 1]);
         nearDue = nearDue || maxNear2 > nearHalf2;
         if (nearValid) {
           ++nearAge;
@@ -528,7 +538,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         double md = 0;
         for (int i = m0; i < m1; ++i) md = std::max(md, norm2(pos[i] - buildPos[i]));
         // Its own slot: a thread still reading the near maxima must not see this.
-        maxOf(tid)[1] = md;
+        maxOf(tid)[2] = md;
         // The second skin of the entries built now, from the last build's counts (read before
         // the barrier, written after it). Every slot: the last build may have run on a larger
         // team (the slots it did not use are zero).
@@ -540,7 +550,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         }
         sync();
         moved = false;
-        for (int q = 0; q < T; ++q) moved = moved || maxOf(q)[1] > listHalf2;
+        for (int q = 0; q < T; ++q) moved = moved || maxOf(q)[2] > listHalf2;
         sc.lap(s.times.drift);
         if (moved) { rebuild = true; break; }
         // Each thread its own grains: no barrier, since the forces of a grain read only its
@@ -563,7 +573,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
       for (int b = bFirst; b < bLast; ++b) pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
-      sync();
+      s.pairDone.raise(tid, k + 1);
       sc.lap(s.times.pairForces);
       // Block by block, so that a candidate's lane does not depend on the team.
       for (int b = bFirst; b < bLast; ++b)
@@ -573,6 +583,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
                                    });
       sc.lap(s.times.walls);
       ++k;
+      s.pairDone.waitForEarlier(tid, k);
       // Not after the region's last step: the caller reads its velocities and forces.
       drifted = k < maxSteps;
       mdNear = 0;
@@ -595,6 +606,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       result = {k, rebuild, moved};
     }
   };
+  s.pairDone.reset(T);
   if (T <= 1) {
     body(0);
   } else {
@@ -670,7 +682,7 @@ Simulation::Simulation(const SceneConfig& config, const EngineAids& aids) : impl
   if (config.threads < 1) throw std::invalid_argument("SceneConfig.threads must be >= 1");
   impl_->cfg = config;
   impl_->aids = aids;
-  impl_->threadMax.reserve(config.threads, 2);
+  impl_->threadMax.reserve(config.threads, 3);
   impl_->nearCounts.assign(config.threads, {});
   impl_->teams.setFreeCores(&freeCoresNow);
   impl_->teams.reset(config.threads, true);
@@ -790,7 +802,7 @@ void Simulation::setMaxSpeedAllowed(double v) { impl_->maxSpeedAllowed = v; }
 void Simulation::setThreads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   impl_->cfg.threads = threads;
-  impl_->threadMax.reserve(threads, 2);
+  impl_->threadMax.reserve(threads, 3);
   impl_->nearCounts.assign(threads, {});
   impl_->teams.reset(threads, impl_->adaptiveTeam);
 }
