@@ -6,7 +6,7 @@ add_custom_target(silodem_git_commit
                   BYPRODUCTS ${SILODEM_GIT_COMMIT_CPP}
                   VERBATIM)
 add_executable(silodem main.cpp commands.cpp compare_command.cpp index_keeper.cpp output_checks.cpp render_input.cpp progress_printer.cpp bench.cpp
-               bench_packing.cpp bench_savings.cpp lammps_commands.cpp ${SILODEM_GIT_COMMIT_CPP})
+               bench_packing.cpp bench_savings.cpp core_round_trip.cpp lammps_commands.cpp ${SILODEM_GIT_COMMIT_CPP})
 add_dependencies(silodem silodem_git_commit)
 target_include_directories(silodem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(silodem PRIVATE silodem_studies CLI11::CLI11)

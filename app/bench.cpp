@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_packing.h"
+#include "core_round_trip.h"
 #include "silodem/engine/simulation.h"
 #include "silodem/studies/atomic_file.h"
 #include "silodem/studies/lammps_deck.h"
@@ -31,6 +32,8 @@ int runBench(const BenchOptions& o) {
   out["skin"] = SceneConfig{}.skin;
   out["particle_steps_counts"] = "all particles (mobile and base) per step, as LAMMPS counts atoms";
   double headline = 0;
+  // Before and after the timings: the host can move the cores while they run.
+  std::vector<double> roundTrips{coreRoundTripNs()};
   struct Case { const char* name; int n; double radius; };
   std::vector<Case> cases{{"small", o.smallN, 5.0}};
   if (o.largeN > 0) cases.push_back({"large", o.largeN, 10.0});
@@ -90,9 +93,17 @@ int runBench(const BenchOptions& o) {
                                 jc["threads"]["1"]["particle_steps_per_second"].get<double>();
     out["packings"][cs.name] = jc;
   }
+  roundTrips.push_back(coreRoundTripNs());
+  out["core_round_trip_ns"] = {{"before", roundTrips[0]}, {"after", roundTrips[1]}};
   out["particle_steps_per_second"] = headline;
-  if (o.json) std::cout << out.dump(2) << "\n";
-  else std::printf("particle-steps/s: %.6g\n", headline);
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::printf("core-to-core round trip: %.0f ns before, %.0f ns after the timings (the two-thread rates "
+                "depend on it)\n",
+                roundTrips[0], roundTrips[1]);
+    std::printf("particle-steps/s: %.6g\n", headline);
+  }
   return 0;
 }
 
