@@ -49,8 +49,10 @@ int runBench(const BenchOptions& o) {
     for (int t : o.threads) {
       const Timing tm = timeSteps(pk, t, o.steps, {}, o.fixedTeam);
       const double perGrain = static_cast<double>(tm.engineBytes) / static_cast<double>(pk.state.particles.size());
-      // Stage times per step; thread 0's view, so with several threads each includes the wait
-      // for the others at the stage's end.
+      // Stage times per step; thread 0's view. Thread 0 waits for no one after its pair forces
+      // (simulation.cpp), so with several threads the wait for the others falls in
+      // "drift_and_move_check" (and a near build's); before session 17 it was spread over the
+      // stages, and those tables compare with these only in their sums.
       const StageTimings& st = tm.stages;
       const double us = 1e6 / static_cast<double>(std::max<int64_t>(1, st.steps));
       // The drift rides with the kick before it (simulation.cpp), so "drift_and_move_check" is
@@ -99,9 +101,9 @@ int runBench(const BenchOptions& o) {
   if (o.json) {
     std::cout << out.dump(2) << "\n";
   } else {
-    std::printf("core-to-core round trip: %.0f ns before, %.0f ns after the timings (the two-thread rates "
-                "depend on it)\n",
-                roundTrips[0], roundTrips[1]);
+    auto ns = [](double v) { return v > 0 ? std::to_string(static_cast<long>(v + 0.5)) + " ns" : std::string("n/a"); };
+    std::printf("core-to-core round trip: %s before, %s after the timings (the two-thread rates depend on it)\n",
+                ns(roundTrips[0]).c_str(), ns(roundTrips[1]).c_str());
     std::printf("particle-steps/s: %.6g\n", headline);
   }
   return 0;

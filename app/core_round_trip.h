@@ -6,8 +6,10 @@
 // speedup quoted without it cannot be compared with another.
 namespace silodem::app {
 
-// Median of `rounds` measurements of `passes` round trips each, in ns; 0 when the machine has
-// a single processor (the two threads would take turns on one core).
+// Median of `rounds` measurements of `passes` round trips each, in ns, over the rounds in
+// which both threads ran the whole time; 0 when none did: the process may run on one
+// processor only, or the two threads had to share a core (a busy machine), or each round took
+// longer than half a second.
 double coreRoundTripNs(int rounds = 5, int passes = 20000);
 
 }  // namespace silodem::app

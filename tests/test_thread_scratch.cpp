@@ -3,6 +3,7 @@
 // threads with them is tested on trajectories in test_threads.cpp.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdint>
 #include <thread>
 #include <vector>
@@ -56,15 +57,37 @@ TEST(StepFlags, TheFirstThreadWaitsForNoOne) {
   SUCCEED();
 }
 
-// Three threads in the pattern of the step: each writes its value of a step, raises its flag,
-// and reads the earlier threads' values once their flags are up. A waiter that went on early
-// would read a value of an earlier step.
+// A barrier for the test's threads (std::barrier is C++20), spinning and yielding.
+class TestBarrier {
+ public:
+  explicit TestBarrier(int n) : n_(n) {}
+  void wait() {
+    const int gen = gen_.load(std::memory_order_acquire);
+    if (count_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
+      count_.store(0, std::memory_order_relaxed);
+      gen_.store(gen + 1, std::memory_order_release);
+    } else {
+      while (gen_.load(std::memory_order_acquire) == gen) std::this_thread::yield();
+    }
+  }
+
+ private:
+  const int n_;
+  std::atomic<int> count_{0}, gen_{0};
+};
+
+// Three threads in the pattern of the step: each writes its value of a step into the slot of
+// the step's parity, raises its flag, reads the earlier threads' values once their flags are
+// up, and meets the others at a barrier. A waiter that went on early would read an earlier
+// step's value; two slots would not do if a thread could get two steps ahead.
 TEST(StepFlags, AWaiterSeesWhatTheEarlierThreadsWroteBeforeRaising) {
-  constexpr int kThreads = 3, kSteps = 20000;
+  constexpr int kThreads = 3, kSteps = 5000;
   StepFlags flags;
   flags.reset(kThreads);
-  // One value per thread and step parity, each on a line of its own.
-  struct alignas(64) Slot { int64_t v = 0; };
+  TestBarrier barrier(kThreads);
+  // One value per thread and step parity, each on a line of its own. The flags order them;
+  // the values are atomics only so that the reads are not a data race by the language's rules.
+  struct alignas(64) Slot { std::atomic<int64_t> v{0}; };
   std::vector<Slot> value(2 * kThreads);
   std::vector<int64_t> wrong(kThreads, 0);
   std::vector<std::thread> team;
@@ -74,15 +97,12 @@ TEST(StepFlags, AWaiterSeesWhatTheEarlierThreadsWroteBeforeRaising) {
         // The first thread the slowest, so that the others do wait for it.
         for (volatile int spin = 0; spin < (t == 0 ? 400 : 0); spin = spin + 1) {
         }
-        value[2 * t + step % 2].v = step;
+        value[2 * t + step % 2].v.store(step, std::memory_order_relaxed);
         flags.raise(t, step);
         flags.waitForEarlier(t, step);
-        for (int q = 0; q < t; ++q) {
-          // Thread q waits for no later thread, so it may be steps ahead: its slot of this
-          // parity then holds a later step of the same parity, never an earlier one.
-          const int64_t seen = value[2 * q + step % 2].v;
-          if (seen < step || (seen - step) % 2 != 0) ++wrong[t];
-        }
+        for (int q = 0; q < t; ++q)
+          if (value[2 * q + step % 2].v.load(std::memory_order_relaxed) != step) ++wrong[t];
+        barrier.wait();
       }
     });
   for (std::thread& th : team) th.join();

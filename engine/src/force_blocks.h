@@ -4,7 +4,7 @@
 // same for every thread count; threads take whole blocks. Within a block a pair's force goes
 // straight to both grains (Newton's third law); a pair whose partner lies in a later block
 // writes its force to a slot of the cross buffer instead, and the partner gathers its slots in
-// slot order once every block is done. Every grain therefore sums the same terms in the same
+// slot order once the earlier blocks are done. Every grain therefore sums the same terms in the same
 // order whichever thread computed them.
 #include <cstdint>
 #include <vector>

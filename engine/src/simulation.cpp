@@ -367,10 +367,12 @@ inline void Simulation::Impl::floorContact(int i, uint8_t near, Vec3& F, Vec3& T
 //      the cross-buffer gather and the second half kick, in the same pass as step 1 of the
 //      next step (unless the region ends there).
 // Step 4 needs the pair forces of earlier threads only: a grain's cross slots are written by
-// grains of lower index (a half list), and its drift must wait for the earlier threads that
-// read its position, for the same reason. Later threads neither write what it reads nor read
-// what it writes until the next barrier. So the first thread never waits at step 4, and a
-// thread whose pair forces took longer has the later threads' walls and kicks overlap them.
+// grains of lower index (a half list), and its kick and drift must wait for the earlier
+// threads that read its position, velocity and spin, for the same reason. Later threads
+// neither write what it reads nor read what it writes until the next barrier. So the first
+// thread never waits at step 4: when an earlier thread's pair forces take longer, the later
+// threads' walls overlap them; when a later thread's do, the earlier threads' walls, kicks and
+// next drifts do.
 // Step 4 touches only the thread's own grains and step 1 of the next step too, so no barrier
 // is needed between them: one barrier a step, two when the near entries are rebuilt. No
 // atomic read-modify-writes, and every sum runs in an order fixed by the blocks and the list,
@@ -402,8 +404,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   // compiler keeps array bases and per-particle values in registers across the inner loops.
   const int32_t* __restrict revOff = s.blocks.revOffsets.data();
   const int32_t* __restrict revSlots = s.blocks.revSlots.data();
-  const Vec3* __restrict crossF = s.blocks.crossF.data();
-  const Vec3* __restrict crossT = PF ? s.blocks.crossT.data() : nullptr;
+  // Not restrict: the pair forces write the cross slots through the kernel's data.
+  const Vec3* crossF = s.blocks.crossF.data();
+  const Vec3* crossT = PF ? s.blocks.crossT.data() : nullptr;
   Vec3* __restrict pos = p.pos.data();
   Vec3* __restrict vel = p.vel.data();
   Vec3* __restrict omega = p.omega.data();
@@ -416,8 +419,10 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   const uint8_t* __restrict wallFlags = s.wallFlags.data();
   // Slots 0 and 1: the largest squared move since the near build, at even and odd steps (a
   // thread that needs no one at step 4 can write the next step's before a slower one has read
-  // this step's); 2: since the list build, at near builds.
-  auto maxOf = [&s](int q) { return s.threadMax.region(q); };
+  // this step's; the barrier keeps it within one step); kListMoveSlot: since the list build,
+  // at near builds.
+  constexpr int kListMoveSlot = 2;
+  auto moveMaxima = [&s](int q) { return s.threadMax.region(q); };
   const GrainProperties gp{p.radius.data(), p.invMass.data(), p.invInertia.data(), p.mass.data(), nMob,
                            s.uRadius,       s.uMass,          s.uInvMass,          s.uInvInertia};
   const PairKernelData kd{s.list.offsets.data(), s.list.partner.data(), PF ? s.list.shear.data() : nullptr,
@@ -444,6 +449,20 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   auto writeBackSprings = [&kd](int b0, int b1) { writeBackNearSprings<PF>(kd, b0, b1); };
   NearSkinChooser::Counts* nearCounts = s.nearCounts.data();
 
+  // What the threads read from the engine at the start and what the first one hands back at
+  // the end, in copies of their own: the first thread, which waits for no one after its pair
+  // forces, could otherwise write the end of a short region while another still reads its
+  // start.
+  struct RegionState {
+    double time;
+    int64_t steps;
+    bool nearDirty;
+    NearSkinChooser nearSkin;
+    int64_t nearAge;
+    double nearSeen2;
+  };
+  const RegionState in{s.time, s.steps, s.near.dirty, s.nearSkin, s.nearAge, s.nearSeen2};
+  RegionState out = in;
   RunResult result;
   auto body = [&](int tid) {
     int r0, r1;
@@ -451,8 +470,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     const int m0 = std::min(r0, nMob), m1 = std::min(r1, nMob);
     const int bFirst = tid * ForceBlocks::kBlocks / T, bLast = (tid + 1) * ForceBlocks::kBlocks / T;
     // Every thread keeps the same clock and counter (the same operations on the same values).
-    double t = s.time;
-    int64_t stepsDone = s.steps;
+    double t = in.time;
+    int64_t stepsDone = in.steps;
     const bool clock = s.timing && tid == 0;
     StageClock sc(clock);
     auto sync = [T] {
@@ -461,15 +480,15 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       }
     };
     bool atForces = startAtForces;
-    bool nearDue = s.near.dirty;
+    bool nearDue = in.nearDirty;
     // Every thread makes the same choices of the second skin from the same numbers, each on
     // its own copies (a thread still testing the moves must not see another's new bounds).
-    NearSkinChooser chooser = s.nearSkin;
+    NearSkinChooser chooser = in.nearSkin;
     double nearHalf2, listHalf2;
     moveBounds(chooser.skin(), nearHalf2, listHalf2);
-    bool nearValid = !s.near.dirty;
-    int64_t nearAge = s.nearAge;
-    double nearSeen2 = s.nearSeen2;
+    bool nearValid = !in.nearDirty;
+    int64_t nearAge = in.nearAge;
+    double nearSeen2 = in.nearSeen2;
     int64_t k = 0;
     bool rebuild = false, moved = false;
     // The half kick and drift of a step, and the largest squared move since the near build.
@@ -516,12 +535,13 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
           mdNear = 0;
           for (int i = m0; i < m1; ++i) halfKickAndDrift(i, force[i], Rot ? torque[i] : Vec3{}, mdNear);
         }
-        maxOf(tid)[stepsDone & 1] = mdNear;
+        const int parity = static_cast<int>(stepsDone & 1);
+        moveMaxima(tid)[parity] = mdNear;
         t += dt;
         ++stepsDone;
         sync();
         double maxNear2 = 0;
-        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, maxOf(q)[(stepsDone - 1) & 1]);
+        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, moveMaxima(q)[parity]);
         nearDue = nearDue || maxNear2 > nearHalf2;
         if (nearValid) {
           ++nearAge;
@@ -538,7 +558,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         double md = 0;
         for (int i = m0; i < m1; ++i) md = std::max(md, norm2(pos[i] - buildPos[i]));
         // Its own slot: a thread still reading the near maxima must not see this.
-        maxOf(tid)[2] = md;
+        moveMaxima(tid)[kListMoveSlot] = md;
         // The second skin of the entries built now, from the last build's counts (read before
         // the barrier, written after it). Every slot: the last build may have run on a larger
         // team (the slots it did not use are zero).
@@ -550,11 +570,13 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         }
         sync();
         moved = false;
-        for (int q = 0; q < T; ++q) moved = moved || maxOf(q)[2] > listHalf2;
+        for (int q = 0; q < T; ++q) moved = moved || moveMaxima(q)[kListMoveSlot] > listHalf2;
         sc.lap(s.times.drift);
         if (moved) { rebuild = true; break; }
         // Each thread its own grains: no barrier, since the forces of a grain read only its
-        // own near entries (and the positions, which the drift's barrier made current).
+        // own near entries (and the positions, made current by the drift's barrier, or by the
+        // region's start). The cross slots cleared here reach the later threads' gathers
+        // through this thread's flag, like those its pair forces write.
         NearSkinChooser::Counts mine;
         for (int b = bFirst; b < bLast; ++b) {
           if (nearValid) writeBackSprings(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
@@ -573,7 +595,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
       for (int b = bFirst; b < bLast; ++b) pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
-      s.pairDone.raise(tid, k + 1);
+      const int64_t step = k + 1;  // this step's number in the region, from 1
+      s.pairDone.raise(tid, step);
       sc.lap(s.times.pairForces);
       // Block by block, so that a candidate's lane does not depend on the team.
       for (int b = bFirst; b < bLast; ++b)
@@ -583,7 +606,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
                                    });
       sc.lap(s.times.walls);
       ++k;
-      s.pairDone.waitForEarlier(tid, k);
+      s.pairDone.waitForEarlier(tid, step);
       // Not after the region's last step: the caller reads its velocities and forces.
       drifted = k < maxSteps;
       mdNear = 0;
@@ -595,14 +618,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     if (nearValid)
       for (int b = bFirst; b < bLast; ++b) writeBackSprings(s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
     if (tid == 0) {
-      s.time = t;
-      s.steps = stepsDone;
       // Still due only if the region stopped before the forces (a list build follows, which
       // makes them due anyway) or ran no step.
-      s.near.dirty = nearDue;
-      s.nearSkin = chooser;
-      s.nearAge = nearAge;
-      s.nearSeen2 = nearSeen2;
+      out = {t, stepsDone, nearDue, chooser, nearAge, nearSeen2};
       result = {k, rebuild, moved};
     }
   };
@@ -613,6 +631,12 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
 #pragma omp parallel num_threads(T)
     body(omp_get_thread_num());
   }
+  s.time = out.time;
+  s.steps = out.steps;
+  s.near.dirty = out.nearDirty;
+  s.nearSkin = out.nearSkin;
+  s.nearAge = out.nearAge;
+  s.nearSeen2 = out.nearSeen2;
   return result;
 }
 
@@ -831,7 +855,8 @@ size_t Simulation::memoryBytes() const {
          vb(a->invMass) + vb(a->invInertia) + vb(a->immobile) + vb(a->mass) + vb(a->id);
   b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
-       vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes();
+       vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes() +
+       s.pairDone.bytes();
   return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes();
 }
 

@@ -5,6 +5,7 @@
 // needs nobody's result goes straight on.
 // The flags live on pages of their own (thread_pages.h): the waiting thread reads the line the
 // flag's owner writes, and nothing else may share it.
+#include <cstddef>
 #include <cstdint>
 #include <sched.h>
 
@@ -24,6 +25,7 @@ class StepFlags {
     flags_.reserve(threads, 1);
     for (int t = 0; t < threads; ++t) *flags_.region(t) = 0;
   }
+  size_t bytes() const { return flags_.bytes(); }
   // Thread t has finished `step`: what it wrote before is visible to whoever sees the flag.
   void raise(int t, int64_t step) { __atomic_store_n(flags_.region(t), step, __ATOMIC_RELEASE); }
   // Returns once threads [0, t) have all raised their flags to `step` or beyond; what they

@@ -1,6 +1,6 @@
 #pragma once
-// How many of the allowed threads step the scene. Two threads in lock-step (two barriers a
-// step) lose badly when another process holds a core: a thread that is descheduled stalls the
+// How many of the allowed threads step the scene. Two threads in lock-step (a barrier and a
+// wait a step) lose badly when another process holds a core: a thread that is descheduled stalls the
 // other at every barrier, for a scheduler's time slice each time. Since any thread count gives
 // bit-identical results, the team can change at any time, so it is chosen by measurement: the
 // step keeps timing its chunks, now and then runs a short probe (kProbeSteps) on the other team

@@ -4,9 +4,9 @@
 // another core writes costs that core a miss at each touch, and the processors' prefetchers
 // (which run along a page, not past it) pull whole neighbourhoods of a stream. On the 2-core
 // machine of the README the pair stage's own sums, in one plain vector for both threads, sat
-// in the heap next to what the other thread wrote at every step: the second thread's pair
-// forces took 15 % longer than the same blocks on one thread, and a step 2.8 to 3.9 x longer
-// than it needed at 3,077 grains (measured, README "Measured on 2026-12-22, session 17").
+// in the heap next to what the other thread touched at every step: the second thread's pair
+// forces took a fifth longer than the same blocks on one thread (README, "Measured on
+// 2026-12-22, session 17").
 // Regions start on a page and take whole pages, so nothing else can share their lines or be
 // pulled in with them.
 #include <algorithm>
@@ -35,13 +35,16 @@ class ThreadPages {
   ~ThreadPages() { release(); }
 
   // At least `threads` regions of at least `perThread` elements. Growing clears every region
-  // to T{}; a call that needs no more room changes nothing (the contents stay).
+  // to T{} and never shrinks either count (a team that changes size does not reallocate back
+  // and forth); a call that needs no more room changes nothing (the contents stay).
   void reserve(int threads, size_t perThread) {
     const size_t stride = (std::max<size_t>(perThread, 1) * sizeof(T) + kPage - 1) / kPage * kPage;
     if (threads <= threads_ && stride <= strideBytes_) return;
+    const int keepThreads = std::max({threads, threads_, 1});
+    const size_t keepStride = std::max(stride, strideBytes_);
     release();
-    threads_ = std::max(threads, 1);
-    strideBytes_ = stride;
+    threads_ = keepThreads;
+    strideBytes_ = keepStride;
     data_ = static_cast<unsigned char*>(::operator new(bytes(), std::align_val_t{kPage}));
     for (int t = 0; t < threads_; ++t)
       for (size_t k = 0; k < elements(); ++k) ::new (region(t) + k) T{};
