@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <thread>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +17,18 @@
 namespace silodem::app {
 
 namespace {
+
+// Two one-thread runs of the packing at once, as one per core: each one's rate over `alone`.
+// Why: the host may give the VM's two cores to two hardware threads of one core, or otherwise
+// share what they need; then two threads cannot gain, whatever the engine does. The round
+// trip does not show it (it is short then too).
+std::pair<double, double> twoOneThreadRunsAtOnce(const Packing& pk, int steps, double alone) {
+  Timing a{}, b{};
+  std::thread other([&] { a = timeSteps(pk, 1, steps); });
+  b = timeSteps(pk, 1, steps);
+  other.join();
+  return {a.rate / alone, b.rate / alone};
+}
 
 void writeLammpsData(const Packing& pk, const std::string& path) {
   studies::writeFileAtomic(path, studies::lammpsDataText(pk.state.particles, pk.radius, 0.0,
@@ -90,6 +104,15 @@ int runBench(const BenchOptions& o) {
       jc["engine_bytes_per_particle"] = perGrain;
       if (std::string(cs.name) == "small" && t == 1) headline = tm.rate;
     }
+    if (jc["threads"].contains("1") && jc["threads"].contains("2") && std::string(cs.name) == "small") {
+      const auto [ra, rb] =
+          twoOneThreadRunsAtOnce(pk, o.steps, jc["threads"]["1"]["particle_steps_per_second"].get<double>());
+      jc["two_one_thread_runs_at_once"] = {ra, rb};
+      if (!o.json)
+        std::printf("      two one-thread runs at once: each at %.2f and %.2f of one alone (about 1: the cores are "
+                    "the VM's own)\n",
+                    ra, rb);
+    }
     if (jc["threads"].contains("1") && jc["threads"].contains("2"))
       jc["speedup_2_threads"] = jc["threads"]["2"]["particle_steps_per_second"].get<double>() /
                                 jc["threads"]["1"]["particle_steps_per_second"].get<double>();
@@ -97,6 +120,7 @@ int runBench(const BenchOptions& o) {
   }
   roundTrips.push_back(coreRoundTripNs());
   out["core_round_trip_ns"] = {{"before", roundTrips[0]}, {"after", roundTrips[1]}};
+
   out["particle_steps_per_second"] = headline;
   if (o.json) {
     std::cout << out.dump(2) << "\n";
