@@ -14,7 +14,6 @@
 #include "grain_properties.h"
 #include "near_list.h"
 #include "near_skin.h"
-#include "spread_prefetch.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -159,8 +158,7 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
 // Every quantity is computed by the same operations as in one pass, and every sum keeps its
 // terms and their order: the bits are those of a single pass over the entries.
 template <NormalLaw L, bool PF, bool Rot, bool U>
-inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restrict ownF, Vec3* __restrict ownT,
-                       SpreadPrefetch* spread = nullptr, int64_t spreadPerChunk = 0) {
+inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restrict ownF, Vec3* __restrict ownT) {
   constexpr int kBatch = kLaneChunk;
   const int chunk = kd.laneChunk;
   const int32_t* __restrict off = kd.off;
@@ -237,7 +235,6 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restric
       ln.meff[l] = meff;
     }
     qa += n;
-    if (spread) spread->issue(spreadPerChunk);
     // B. The contact law, lane by lane (a lane that does not touch is computed and dropped).
     for (int l = 0; l < n; ++l) {
       const Vec3 d{ln.dx[l], ln.dy[l], ln.dz[l]};

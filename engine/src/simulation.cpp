@@ -439,9 +439,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   for (int b = 0; b < ForceBlocks::kBlocks; ++b)
     maxBlock = std::max(maxBlock, s.blocks.blockStart[b + 1] - s.blocks.blockStart[b]);
   s.ownSums.reserve(T, 2 * static_cast<size_t>(maxBlock));
-  auto pairBlock = [&kd, &s, maxBlock](int tid, int b0, int b1, SpreadPrefetch* spread, int64_t perChunk) {
+  auto pairBlock = [&kd, &s, maxBlock](int tid, int b0, int b1) {
     Vec3* own = s.ownSums.region(tid);
-    pairForces<L, PF, Rot, U>(kd, b0, b1, own, own + maxBlock, spread, perChunk);
+    pairForces<L, PF, Rot, U>(kd, b0, b1, own, own + maxBlock);
   };
   auto nearBlock = [&kd](int b0, int b1, double skin, NearSkinChooser::Counts& counts) {
     buildNearEntries<PF, U>(kd, b0, b1, skin, counts);
@@ -469,28 +469,6 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     s.blocks.range(tid, T, r0, r1);
     const int m0 = std::min(r0, nMob), m1 = std::min(r1, nMob);
     const int bFirst = tid * ForceBlocks::kBlocks / T, bLast = (tid + 1) * ForceBlocks::kBlocks / T;
-    // The boundary with the neighbouring threads, whose lines the other core wrote last: the
-    // later thread's grains that this thread's last block reads, and the cross slots of this
-    // thread's last block (the next thread gathers them); the earlier thread's last block's
-    // slots, which this thread gathers. They are fetched a few lines at a time (SpreadPrefetch)
-    // while work that does not need them runs: during the second-to-last block's pair forces,
-    // and during the kick of the grains that gather no other thread's slots, which therefore
-    // come first (the kick of one grain needs nothing of another's, so the order changes no
-    // bit). The base grains never change, so they are left out.
-    int partnerEnd = r1;  // later threads' mobile grains that this thread's last block reads
-    if (tid + 1 < T)
-      for (int i = s.blocks.blockStart[bLast - 1]; i < m1; ++i)
-        for (int e = s.blocks.crossBegin[i]; e < s.list.offsets[i + 1]; ++e)
-          if (s.list.partner[e] < nMob) partnerEnd = std::max(partnerEnd, s.list.partner[e] + 1);
-    int bndEnd = r0;  // this thread's grains in [r0, bndEnd) gather slots of earlier threads
-    if (tid > 0)
-      for (int i = r0; i < std::min(m1, s.blocks.blockStart[bFirst + 1]); ++i)
-        if (revOff[i] < revOff[i + 1] && revSlots[revOff[i]] < s.blocks.crossSlot[r0]) bndEnd = i + 1;
-    const int mySlots0 = tid + 1 < T ? s.blocks.crossSlot[s.blocks.blockStart[bLast - 1]] : 0;
-    const int mySlots1 = tid + 1 < T ? s.blocks.crossSlot[r1] : 0;
-    const int inSlots0 = tid > 0 ? s.blocks.crossSlot[s.blocks.blockStart[bFirst - 1]] : 0;
-    const int inSlots1 = tid > 0 ? s.blocks.crossSlot[r0] : 0;
-    const bool spreadOn = T > 1;
     // Every thread keeps the same clock and counter (the same operations on the same values).
     double t = in.time;
     int64_t stepsDone = in.steps;
@@ -526,27 +504,23 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     double mdNear = 0;
     auto gatherAndKick = [&](auto driftTag) {
       constexpr bool Drift = decltype(driftTag)::value;
+      // Restrict here: while a thread gathers, no one writes the slots it reads (later threads
+      // write only their own blocks' slots), so the compiler may keep them apart from the stores.
+      const Vec3* __restrict gatherF = crossF;
+      const Vec3* __restrict gatherT = crossT;
       // The base grains' forces move nothing; only the observers read them, after the region.
       // They are gathered at its last step only (from the same slots, in the same order): at
       // every step the thread holding the base would read the lines the bottom layer's thread
       // has just written, a cache miss each from the other core.
       const int gatherEnd = Drift ? m1 : r1;
-      SpreadPrefetch inbound;
-      int split = r0;
-      if (spreadOn && tid > 0) {
-        inbound.add(crossF + inSlots0, crossF + inSlots1, false);
-        if constexpr (PF) inbound.add(crossT + inSlots0, crossT + inSlots1, false);
-        split = std::min(bndEnd, gatherEnd);
-      }
-      const int64_t inPer16 = (inbound.lines() * 16) / std::max(1, gatherEnd - split) + 1;
-      auto one = [&](int i) {
+      for (int i = r0; i < gatherEnd; ++i) {
         Vec3 F = force[i], Tq{};
         if constexpr (Rot) Tq = torque[i];
         const double ai = gp.radiusOf<U>(i);
         for (int q = revOff[i]; q < revOff[i + 1]; ++q) {
           const int slot = revSlots[q];
-          F -= crossF[slot];
-          if constexpr (PF) Tq -= ai * crossT[slot];
+          F -= gatherF[slot];
+          if constexpr (PF) Tq -= ai * gatherT[slot];
         }
         if (i < nMob) {
           vel[i] += (half * gp.invMassOf<U>(i)) * F;
@@ -555,13 +529,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         }
         force[i] = F;
         if constexpr (Rot) torque[i] = Tq;
-      };
-      // The grains that read no other thread's slots first, while those slots arrive.
-      for (int i = split; i < gatherEnd; ++i) {
-        if (((i - split) & 15) == 0) inbound.issue(inPer16);
-        one(i);
       }
-      for (int i = r0; i < split; ++i) one(i);
     };
     bool drifted = false;  // this step's half kick and drift were done with the last kick
     for (;;) {
@@ -630,22 +598,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       }
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
-      SpreadPrefetch outbound;
-      int64_t outPerChunk = 0;
-      const int bSpread = bLast - 2;
-      if (spreadOn && tid + 1 < T && bSpread >= bFirst) {
-        outbound.add(pos + r1, pos + partnerEnd, false);
-        outbound.add(vel + r1, vel + partnerEnd, false);
-        if constexpr (Rot) outbound.add(omega + r1, omega + partnerEnd, false);
-        outbound.add(crossF + mySlots0, crossF + mySlots1, true);
-        if constexpr (PF) outbound.add(crossT + mySlots0, crossT + mySlots1, true);
-        const int g0 = s.blocks.blockStart[bSpread], g1 = s.blocks.blockStart[bSpread + 1];
-        const int64_t entries = g1 > g0 ? s.near.end[g1 - 1] - s.list.offsets[g0] : 0;
-        outPerChunk = outbound.lines() * kLaneChunk / std::max<int64_t>(1, entries) + 1;
-      }
-      for (int b = bFirst; b < bLast; ++b)
-        pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1], b == bSpread || b == bSpread + 1 ? &outbound : nullptr,
-                  outPerChunk);
+      for (int b = bFirst; b < bLast; ++b) pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
       const int64_t step = k + 1;  // this step's number in the region, from 1
       s.pairDone.raise(tid, step);
       sc.lap(s.times.pairForces);
