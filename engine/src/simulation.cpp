@@ -83,7 +83,7 @@ struct Simulation::Impl {
   std::vector<int32_t> wallCand;             // slots that may touch a wall before the next build
   std::vector<uint8_t> wallFlags;            // per slot: kNearSide | kNearFloor
   int32_t candStart[ForceBlocks::kBlocks + 1] = {};  // first candidate of each block
-  ThreadPages<double> threadMax;             // per thread: the largest moves of the step
+  ThreadPages<double> threadMax;             // per thread: the largest moves of the step (runSteps)
   StepFlags pairDone;                        // per thread: the last step of its pair forces
   WallProgram program;
   double programStart = 0;
@@ -422,6 +422,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   // this step's; the barrier keeps it within one step); kListMoveSlot: since the list build,
   // at near builds.
   constexpr int kListMoveSlot = 2;
+  s.threadMax.reserve(T, kListMoveSlot + 1);
   auto moveMaxima = [&s](int q) { return s.threadMax.region(q); };
   const GrainProperties gp{p.radius.data(), p.invMass.data(), p.invInertia.data(), p.mass.data(), nMob,
                            s.uRadius,       s.uMass,          s.uInvMass,          s.uInvInertia};
@@ -710,7 +711,6 @@ Simulation::Simulation(const SceneConfig& config, const EngineAids& aids) : impl
   if (config.threads < 1) throw std::invalid_argument("SceneConfig.threads must be >= 1");
   impl_->cfg = config;
   impl_->aids = aids;
-  impl_->threadMax.reserve(config.threads, 3);
   impl_->nearCounts.assign(config.threads, {});
   impl_->teams.setFreeCores(&freeCoresNow);
   impl_->teams.reset(config.threads, true);
@@ -830,7 +830,6 @@ void Simulation::setMaxSpeedAllowed(double v) { impl_->maxSpeedAllowed = v; }
 void Simulation::setThreads(int threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
   impl_->cfg.threads = threads;
-  impl_->threadMax.reserve(threads, 3);
   impl_->nearCounts.assign(threads, {});
   impl_->teams.reset(threads, impl_->adaptiveTeam);
 }
