@@ -86,10 +86,12 @@ int runBench(const BenchOptions& o) {
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
                     tm.nearPerParticle, tm.contactsPerParticle, perGrain, tm.activeThreads,
                     tm.activeThreads == 1 ? "" : "s");
-        std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld, second skin %.3g d "
-                    "at the end), pair forces %.1f, walls %.1f, gather+kick+drift %.1f, checks %.1f\n",
+        const double hotPerBuild = st.nearBuilds > 0 ? static_cast<double>(st.hotGrains) / st.nearBuilds : 0;
+        std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld, %.1f hot grains "
+                    "a build, second skin %.3g d at the end), pair forces %.1f, walls %.1f, "
+                    "gather+kick+drift %.1f, checks %.1f\n",
                     st.drift * us, st.rebuild * us, st.nearBuild * us, static_cast<long long>(st.nearBuilds),
-                    st.nearSkin, st.pairForces * us, st.walls * us, st.kick * us, st.checks * us);
+                    hotPerBuild, st.nearSkin, st.pairForces * us, st.walls * us, st.kick * us, st.checks * us);
       }
       jc["threads"][std::to_string(t)] = {{"particle_steps_per_second", tm.rate}, {"seconds", tm.seconds},
                                           {"rebuilds", tm.rebuilds},
@@ -97,6 +99,7 @@ int runBench(const BenchOptions& o) {
                                           {"near_entries_per_particle", tm.nearPerParticle},
                                           {"contacts_per_particle", tm.contactsPerParticle},
                                           {"near_builds", tm.stages.nearBuilds},
+                                          {"hot_grains_over_near_builds", tm.stages.hotGrains},
                                           {"second_skin_at_end", tm.stages.nearSkin},
                                           {"ns_per_particle_step", 1e9 / tm.rate},
                                           {"active_threads_at_end", tm.activeThreads},

@@ -12,7 +12,7 @@ endfunction()
 
 silodem_test(test_engine test_collision.cpp test_friction.cpp test_energy.cpp test_neighbor.cpp
              test_threads.cpp test_statics.cpp test_extra_work.cpp test_team_chooser.cpp
-             test_near_skin.cpp test_thread_scratch.cpp)
+             test_near_skin.cpp test_thread_scratch.cpp test_hot_grains.cpp)
 silodem_test(test_fits test_fits.cpp)
 silodem_test(test_results test_results.cpp)
 silodem_test(test_measurements test_measurements.cpp)

@@ -4,6 +4,7 @@
 // (`silodem bench --savings`) times the same switches.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "silodem/engine/simulation.h"
@@ -144,4 +145,70 @@ TEST(ExtraWork, LaneChunksChangeNothing) {
     SCOPED_TRACE(chunk);
     expectSameTrajectory(full, frictionalPour(aids, 9));
   }
+}
+
+// Hot grains (engine/src/hot_grains.h) change no result: a pile of 1,000 grains near rest,
+// into which a fast grain is shot from above, gives the same bits without them. With them the
+// near entries are built less often: the shot grain no longer decides alone when.
+TEST(ExtraWork, HotGrainsChangeNothing) {
+  SceneConfig c;
+  c.cylinderRadius = 4;
+  EngineState pile;
+  {
+    Simulation sim = studies::baseAndColumn(c, 1000, 3, 3.0, 1.1);
+    ASSERT_TRUE(sim.step(100000));
+    pile = sim.saveState();
+  }
+  auto run = [&](bool noHot) {
+    EngineAids aids;
+    aids.noHotGrains = noHot;
+    Simulation sim(c, aids);
+    sim.loadState(pile);
+    // Two diameters above the pile's top, at 3 d/tau: it lands within 6,000 steps.
+    double top = 0;
+    for (const Vec3& r : sim.particles().pos) top = std::max(top, r.z);
+    sim.addParticle({0.5, -0.5, top + 2}, 0.5, 1.0, false, {0.3, 0.2, -3});
+    sim.setStageTiming(true);
+    EXPECT_TRUE(sim.step(10000));
+    return sim;
+  };
+  const Simulation hot = run(false), cold = run(true);
+  // The shot grain (the last added) hit the pile: in free fall it would now go at 4 d/tau.
+  EXPECT_LT(norm2(hot.particles().vel.back()), 2.0 * 2.0);
+  expectSameTrajectory(hot, cold);
+  EXPECT_EQ(cold.stageTimings().hotGrains, 0);
+  EXPECT_GT(hot.stageTimings().hotGrains, 0);
+  EXPECT_LT(hot.stageTimings().nearBuilds, cold.stageTimings().nearBuilds);
+}
+
+// A hot grain's moves are checked against the list's skin at every step, since the near
+// builds no longer wait for it: one layer of grains at rest on the floor, onto which a grain
+// is shot from above. The layer asks for no build; the shot grain, hot after its first near
+// builds, must still get the list rebuilt before it reaches the layer, or it would fall
+// through it. It bounces, with the bits of the run without hot grains.
+TEST(ExtraWork, AHotGrainsMovesAreCheckedAgainstTheList) {
+  auto run = [](bool noHot) {
+    SceneConfig c;
+    c.cylinderRadius = 6;
+    EngineAids aids;
+    aids.noHotGrains = noHot;
+    Simulation sim(c, aids);
+    for (int x = -5; x <= 5; ++x)
+      for (int y = -5; y <= 5; ++y)
+        if (x * x + y * y <= 25) sim.addParticle({1.0 * x, 1.0 * y, 0.5}, 0.5, 1.0);
+    EXPECT_TRUE(sim.step(3000));
+    sim.addParticle({0.1, 0.05, 5}, 0.5, 1.0, false, {0, 0, -10});
+    sim.setStageTiming(true);
+    double highest = 0;
+    for (int k = 0; k < 20; ++k) {
+      EXPECT_TRUE(sim.step(500));
+      const Vec3 r = sim.particles().pos.back();
+      if (k >= 10) highest = std::max(highest, r.z);
+    }
+    EXPECT_GT(highest, 1.4);  // on or above the layer, not through it
+    return sim;
+  };
+  const Simulation hot = run(false), cold = run(true);
+  expectSameTrajectory(hot, cold);
+  EXPECT_GT(hot.stageTimings().hotGrains, 0);
 }

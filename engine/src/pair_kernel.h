@@ -12,6 +12,7 @@
 
 #include "contact_law.h"
 #include "grain_properties.h"
+#include "hot_grains.h"
 #include "near_list.h"
 #include "near_skin.h"
 #include "silodem/engine/vec3.h"
@@ -72,6 +73,8 @@ struct PairKernelData {
   Vec3* nearSpring;  // with friction: the near entries' springs (near_list.h)
   int32_t* nearEnd;
   Vec3* nearBuiltAt;
+  const uint8_t* hot;  // per grain: all its list pairs are near entries (hot_grains.h)
+  Vec3* hotAt;
   int laneChunk;  // entries a chunk of the lane passes, 1 to kLaneChunk
   GrainProperties grains;
   Vec3 g;
@@ -93,8 +96,9 @@ inline void writeBackNearSprings(const PairKernelData& kd, int b0, int b1) {
 
 // Builds the near entries (near_list.h) of the block's grains from the current positions, at
 // this second skin, and clears the springs and cross slots of the entries left out, as the step
-// would. The springs are taken from the list's: write the old near entries' back first. Adds to
-// `counts` the block's list entries and those within half, one and two skins.
+// would. Every pair of a hot grain is kept (hot_grains.h). The springs are taken from the
+// list's: write the old near entries' back first. Adds to `counts` the block's list entries and
+// those within half, one and two skins.
 template <bool PF, bool U>
 inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double skin,
                              NearSkinChooser::Counts& counts) {
@@ -104,12 +108,14 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
   const Vec3* __restrict pos = kd.pos;
   NearEntry* __restrict near = kd.near;
   Vec3* __restrict nearSpring = kd.nearSpring;
+  const uint8_t* __restrict hot = kd.hot;
   const GrainProperties gp = kd.grains;
   int q = b0 < b1 ? off[b0] : 0;
   int64_t half = 0, twice = 0;
   for (int i = b0; i < b1; ++i) {
     const Vec3 ri = pos[i];
     const double ai = gp.radiusOf<U>(i);
+    const bool hotI = hot[i];
     const int split = kd.crossBegin[i], eEnd = off[i + 1];
     Vec3* __restrict cf = kd.crossF + (kd.crossSlot[i] - split);
     Vec3* __restrict ct = PF ? kd.crossT + (kd.crossSlot[i] - split) : nullptr;
@@ -121,7 +127,7 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
       half += d2 < cutHalf * cutHalf;
       twice += d2 < cutTwice * cutTwice;
       const double cut = rs + skin;
-      if (d2 < cut * cut) {
+      if (d2 < cut * cut || hotI || hot[j]) {
         if constexpr (PF) nearSpring[q] = shear[e];
         near[q++] = {e, i, j};
         return true;
@@ -136,7 +142,8 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
       if constexpr (PF) ct[e] = {};
     }
     kd.nearEnd[i] = q;
-    kd.nearBuiltAt[i] = ri;
+    kd.nearBuiltAt[i] = hotI ? HotGrains::notChecked() : ri;
+    if (hotI) kd.hotAt[i] = ri;
   }
   if (b0 < b1) {
     counts.half += half;

@@ -13,6 +13,7 @@
 #include "contact_law.h"
 #include "force_blocks.h"
 #include "free_cores.h"
+#include "hot_grains.h"
 #include "near_list.h"
 #include "near_skin.h"
 #include "headroom.h"
@@ -72,6 +73,7 @@ struct Simulation::Impl {
   ForceBlocks blocks;
   NearList near;  // the list's entries within the second skin (near_list.h)
   NearSkinChooser nearSkin;  // its width, chosen at each near build (near_skin.h)
+  HotGrains hot;             // grains whose list pairs are all near entries (hot_grains.h)
   // Steps since the near build and the largest squared move since it, as of the last step;
   // -1 steps when the near entries were out of date at that step (no move is known).
   int64_t nearAge = -1;
@@ -292,6 +294,7 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   }
   blocks.build(list, static_cast<int>(n), pairFriction);
   near.resize(list.entries(), n, pairFriction);
+  hot.reset(n, ForceBlocks::kBlocks);
   findWallCandidates();
   listDirty = false;
   pubStale = true;
@@ -420,9 +423,10 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   // Slots 0 and 1: the largest squared move since the near build, at even and odd steps (a
   // thread that needs no one at step 4 can write the next step's before a slower one has read
   // this step's; the barrier keeps it within one step); kListMoveSlot: since the list build,
-  // at near builds.
-  constexpr int kListMoveSlot = 2;
-  s.threadMax.reserve(T, kListMoveSlot + 1);
+  // at near builds; kHotSlot and the next: whether a hot grain went past the list's bound, at
+  // even and odd steps.
+  constexpr int kListMoveSlot = 2, kHotSlot = 3;
+  s.threadMax.reserve(T, kHotSlot + 2);
   auto moveMaxima = [&s](int q) { return s.threadMax.region(q); };
   const GrainProperties gp{p.radius.data(), p.invMass.data(), p.invInertia.data(), p.mass.data(), nMob,
                            s.uRadius,       s.uMass,          s.uInvMass,          s.uInvInertia};
@@ -430,7 +434,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
                           s.blocks.crossBegin.data(), s.blocks.crossSlot.data(), s.blocks.crossF.data(),
                           PF ? s.blocks.crossT.data() : nullptr, pos, vel, omega, force, torque,
                           s.near.slots.data(), PF ? s.near.springs.data() : nullptr,
-                          s.near.end.data(), s.near.builtAt.data(), laneChunk, gp, g, mu, lc};
+                          s.near.end.data(), s.near.builtAt.data(), s.hot.flag.data(), s.hot.at.data(),
+                          laneChunk, gp, g, mu, lc};
   const SideWallKernelData wd{cand,         wallFlags,     pos,    vel,  omega, p.radius.data(),
                               p.mass.data(), force,         torque, WF ? s.side.springs.data() : nullptr,
                               s.side.fz.data(), s.side.present(), kNearSide, s.side.radius,
@@ -542,12 +547,22 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         }
         const int parity = static_cast<int>(stepsDone & 1);
         moveMaxima(tid)[parity] = mdNear;
+        // The hot grains, against the list's bound: their moves are not in mdNear (NaN).
+        double hotMove2 = 0;
+        for (int b = bFirst; b < bLast; ++b)
+          hotMove2 = std::max(hotMove2, s.hot.maxMove2(b, s.blocks.blockStart[b], pos, buildPos));
+        moveMaxima(tid)[kHotSlot + parity] = hotMove2 > listHalf2 ? 1 : 0;
         t += dt;
         ++stepsDone;
         sync();
         double maxNear2 = 0;
-        for (int q = 0; q < T; ++q) maxNear2 = std::max(maxNear2, moveMaxima(q)[parity]);
-        nearDue = nearDue || maxNear2 > nearHalf2;
+        bool hotFar = false;
+        for (int q = 0; q < T; ++q) {
+          maxNear2 = std::max(maxNear2, moveMaxima(q)[parity]);
+          hotFar = hotFar || moveMaxima(q)[kHotSlot + parity] > 0;
+        }
+        // A hot grain past the list's bound: the near build checks the list first.
+        nearDue = nearDue || maxNear2 > nearHalf2 || hotFar;
         if (nearValid) {
           ++nearAge;
           nearSeen2 = maxNear2;
@@ -564,6 +579,11 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         for (int i = m0; i < m1; ++i) md = std::max(md, norm2(pos[i] - buildPos[i]));
         // Its own slot: a thread still reading the near maxima must not see this.
         moveMaxima(tid)[kListMoveSlot] = md;
+        // The hot grains of the entries built now, from the moves since the last build, which
+        // this build's checks allowed (read by every block's build: before the barrier).
+        for (int b = bFirst; b < bLast; ++b)
+          s.hot.choose(b, s.blocks.blockStart[b], std::min(s.blocks.blockStart[b + 1], nMob), pos, nearBuiltAt,
+                       nearHalf2, nearValid && !s.aids.noHotGrains);
         // The second skin of the entries built now, from the last build's counts (read before
         // the barrier, written after it). Every slot: the last build may have run on a larger
         // team (the slots it did not use are zero).
@@ -594,7 +614,11 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         nearAge = 0;
         nearSeen2 = 0;
         nearDue = false;
-        if (tid == 0) ++s.times.nearBuilds;
+        if (tid == 0) {
+          ++s.times.nearBuilds;
+          // Every block's count is in: written before the barrier, and again only at the next build.
+          for (int b = 0; b < ForceBlocks::kBlocks; ++b) s.times.hotGrains += s.hot.count[b];
+        }
         sc.lap(s.times.nearBuild);
       }
       atForces = false;
@@ -860,7 +884,7 @@ size_t Simulation::memoryBytes() const {
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
        vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes() +
        s.pairDone.bytes();
-  return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes();
+  return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes() + s.hot.bytes();
 }
 
 Observables Simulation::observe() const {

@@ -12,6 +12,9 @@ struct EngineAids {
   // A fixed second skin, d (near_list.h; 0: chosen at each near build, near_skin.h): the bits
   // must not depend on it.
   double nearSkin = 0;
+  // No hot grains (engine/src/hot_grains.h): every grain's moves decide when the near entries
+  // are built. The bits must not depend on it.
+  bool noHotGrains = false;
   // Work the scene does not need (`silodem bench --savings`), done anyway to measure what
   // skipping it saves.
   struct ExtraWork {

@@ -82,6 +82,7 @@ struct EngineState {
 struct StageTimings {
   double drift = 0, rebuild = 0, nearBuild = 0, pairForces = 0, walls = 0, kick = 0, checks = 0;
   int64_t steps = 0, rebuilds = 0, nearBuilds = 0;
+  int64_t hotGrains = 0;  // hot grains over all near builds (engine/src/hot_grains.h)
   double nearSkin = 0;  // d: the second skin's width in force when read (engine/src/near_skin.h)
 };
 
