@@ -99,7 +99,10 @@ int runBench(const BenchOptions& o) {
                                           {"near_entries_per_particle", tm.nearPerParticle},
                                           {"contacts_per_particle", tm.contactsPerParticle},
                                           {"near_builds", tm.stages.nearBuilds},
-                                          {"hot_grains_over_near_builds", tm.stages.hotGrains},
+                                          {"hot_grains_a_near_build",
+                                           tm.stages.nearBuilds > 0 ? static_cast<double>(tm.stages.hotGrains) /
+                                                                          tm.stages.nearBuilds
+                                                                    : 0.0},
                                           {"second_skin_at_end", tm.stages.nearSkin},
                                           {"ns_per_particle_step", 1e9 / tm.rate},
                                           {"active_threads_at_end", tm.activeThreads},

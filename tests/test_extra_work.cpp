@@ -159,10 +159,13 @@ TEST(ExtraWork, HotGrainsChangeNothing) {
     ASSERT_TRUE(sim.step(100000));
     pile = sim.saveState();
   }
-  auto run = [&](bool noHot) {
+  auto run = [&](bool noHot, int threads) {
     EngineAids aids;
     aids.noHotGrains = noHot;
-    Simulation sim(c, aids);
+    SceneConfig ct = c;
+    ct.threads = threads;
+    Simulation sim(ct, aids);
+    sim.setAdaptiveThreads(false);
     sim.loadState(pile);
     // Two diameters above the pile's top, at 3 d/tau: it lands within 6,000 steps.
     double top = 0;
@@ -172,13 +175,18 @@ TEST(ExtraWork, HotGrainsChangeNothing) {
     EXPECT_TRUE(sim.step(10000));
     return sim;
   };
-  const Simulation hot = run(false), cold = run(true);
-  // The shot grain (the last added) hit the pile: in free fall it would now go at 4 d/tau.
-  EXPECT_LT(norm2(hot.particles().vel.back()), 2.0 * 2.0);
-  expectSameTrajectory(hot, cold);
+  const Simulation cold = run(true, 1);
   EXPECT_EQ(cold.stageTimings().hotGrains, 0);
-  EXPECT_GT(hot.stageTimings().hotGrains, 0);
-  EXPECT_LT(hot.stageTimings().nearBuilds, cold.stageTimings().nearBuilds);
+  // On one to four threads: the blocks' hot grains are chosen by the threads that own them.
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    const Simulation hot = run(false, threads);
+    // The shot grain (the last added) hit the pile: in free fall it would now go at 4 d/tau.
+    EXPECT_LT(norm2(hot.particles().vel.back()), 2.0 * 2.0);
+    expectSameTrajectory(hot, cold);
+    EXPECT_GT(hot.stageTimings().hotGrains, 0);
+    EXPECT_LT(hot.stageTimings().nearBuilds, cold.stageTimings().nearBuilds);
+  }
 }
 
 // A hot grain's moves are checked against the list's skin at every step, since the near
@@ -187,12 +195,14 @@ TEST(ExtraWork, HotGrainsChangeNothing) {
 // builds, must still get the list rebuilt before it reaches the layer, or it would fall
 // through it. It bounces, with the bits of the run without hot grains.
 TEST(ExtraWork, AHotGrainsMovesAreCheckedAgainstTheList) {
-  auto run = [](bool noHot) {
+  auto run = [](bool noHot, int threads) {
     SceneConfig c;
     c.cylinderRadius = 6;
+    c.threads = threads;
     EngineAids aids;
     aids.noHotGrains = noHot;
     Simulation sim(c, aids);
+    sim.setAdaptiveThreads(false);
     for (int x = -5; x <= 5; ++x)
       for (int y = -5; y <= 5; ++y)
         if (x * x + y * y <= 25) sim.addParticle({1.0 * x, 1.0 * y, 0.5}, 0.5, 1.0);
@@ -208,7 +218,13 @@ TEST(ExtraWork, AHotGrainsMovesAreCheckedAgainstTheList) {
     EXPECT_GT(highest, 1.4);  // on or above the layer, not through it
     return sim;
   };
-  const Simulation hot = run(false), cold = run(true);
-  expectSameTrajectory(hot, cold);
-  EXPECT_GT(hot.stageTimings().hotGrains, 0);
+  const Simulation cold = run(true, 1);
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    const Simulation hot = run(false, threads);
+    expectSameTrajectory(hot, cold);
+    EXPECT_GT(hot.stageTimings().hotGrains, 0);
+    // The layer at rest left the builds to the shot grain, and hot it asked for fewer.
+    EXPECT_LT(hot.stageTimings().nearBuilds, cold.stageTimings().nearBuilds);
+  }
 }

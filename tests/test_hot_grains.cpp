@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "hot_grains.h"
@@ -16,14 +17,12 @@ constexpr int kBlock = 4 * HotGrains::kMaxShareDivisor;  // a block allowed four
 constexpr double kAllowed = 0.01;                         // the allowed move, d
 constexpr double kAllowed2 = kAllowed * kAllowed;
 
-// A block of grains that moved `share` of the allowed move each, along x, since `builtAt`.
+// A block of grains that moved `share` of the allowed move each, along x, since `builtAt`
+// (all at the origin, so that equal shares are equal moves to the bit).
 struct Block {
   std::vector<Vec3> pos, builtAt;
   explicit Block(double share) : pos(kBlock), builtAt(kBlock) {
-    for (int i = 0; i < kBlock; ++i) {
-      builtAt[i] = {1.0 * i, 0, 0};
-      pos[i] = builtAt[i] + Vec3{share * kAllowed, 0, 0};
-    }
+    for (int i = 0; i < kBlock; ++i) pos[i] = builtAt[i] + Vec3{share * kAllowed, 0, 0};
   }
   void move(int i, double share) { pos[i] = builtAt[i] + Vec3{share * kAllowed, 0, 0}; }
 };
@@ -45,18 +44,18 @@ TEST(HotGrains, OnlyGrainsPastTheShareAreHot) {
 
 TEST(HotGrains, PastTheCapTheFastestAreHot) {
   Block b(0.1);
-  for (int i = 0; i < 6; ++i) b.move(10 * i, 0.6 + 0.05 * i);  // two over the block's four
-  b.move(30, 0.7);                                             // a tie with grain 20: 20 is taken
+  // Six candidates for the block's four places; grains 10 and 20 tie for the fourth, which
+  // goes to the lower index.
+  const std::pair<int, double> moves[] = {{0, 0.6}, {10, 0.7}, {20, 0.7}, {30, 0.75}, {40, 0.8}, {50, 0.85}};
+  for (const auto& [i, share] : moves) b.move(i, share);
+  ASSERT_EQ(norm2(b.pos[10] - b.builtAt[10]), norm2(b.pos[20] - b.builtAt[20]));
   HotGrains hot;
   hot.reset(kBlock, 1);
   hot.choose(0, 0, kBlock, b.pos.data(), b.builtAt.data(), kAllowed2, true);
   ASSERT_EQ(hot.count[0], 4);
-  const int expected[] = {20, 40, 50, 30};
   std::vector<int> got(hot.list.begin(), hot.list.begin() + 4);
-  EXPECT_EQ(got, (std::vector<int>{20, 30, 40, 50}));
-  for (int i : expected) EXPECT_EQ(hot.flag[i], 1) << i;
-  EXPECT_EQ(hot.flag[0], 0);
-  EXPECT_EQ(hot.flag[10], 0);
+  EXPECT_EQ(got, (std::vector<int>{10, 30, 40, 50}));  // in index order
+  for (int i = 0; i < kBlock; ++i) EXPECT_EQ(hot.flag[i], i == 10 || i == 30 || i == 40 || i == 50) << i;
 }
 
 TEST(HotGrains, WithoutValidPositionsNoneIsHot) {

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "silodem/engine/vec3.h"
@@ -52,21 +53,26 @@ struct HotGrains {
   void choose(int b, int b0, int b1, const Vec3* pos, const Vec3* builtAt, double allowed2, bool valid) {
     const int cap = std::max(1, (b1 - b0) / kMaxShareDivisor);
     const double threshold2 = kShare * kShare * allowed2;
-    auto move2 = [&](int i) { return norm2(pos[i] - (flag[i] ? at[i] : builtAt[i])); };
-    int n = 0;
+    // The candidates with their moves, each computed once, so that the ranking below compares
+    // fixed values. Per thread: the blocks are chosen on the threads that own them.
+    thread_local std::vector<std::pair<double, int32_t>> candidates;
+    candidates.clear();
     if (valid)
-      for (int i = b0; i < b1; ++i)
-        if (move2(i) > threshold2) list[b0 + n++] = i;
-    if (n > cap) {
+      for (int i = b0; i < b1; ++i) {
+        const double m2 = norm2(pos[i] - (flag[i] ? at[i] : builtAt[i]));
+        if (m2 > threshold2) candidates.push_back({m2, i});
+      }
+    if (static_cast<int>(candidates.size()) > cap) {
       // The fastest, ties to the lower index: the same choice on every run.
-      int32_t* first = list.data() + b0;
-      std::nth_element(first, first + cap, first + n, [&](int32_t x, int32_t y) {
-        const double mx = move2(x), my = move2(y);
-        return mx > my || (mx == my && x < y);
-      });
-      n = cap;
-      std::sort(first, first + n);
+      std::nth_element(candidates.begin(), candidates.begin() + cap, candidates.end(),
+                       [](const auto& x, const auto& y) {
+                         return x.first > y.first || (x.first == y.first && x.second < y.second);
+                       });
+      candidates.resize(cap);
     }
+    const int n = static_cast<int>(candidates.size());
+    for (int k = 0; k < n; ++k) list[b0 + k] = candidates[k].second;
+    std::sort(list.begin() + b0, list.begin() + b0 + n);
     std::memset(flag.data() + b0, 0, static_cast<size_t>(std::max(0, b1 - b0)));
     for (int k = b0; k < b0 + n; ++k) flag[list[k]] = 1;
     count[b] = n;

@@ -111,7 +111,9 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
   const uint8_t* __restrict hot = kd.hot;
   const GrainProperties gp = kd.grains;
   int q = b0 < b1 ? off[b0] : 0;
-  int64_t half = 0, twice = 0;
+  // The counts by distance alone, the hot grains' extra entries left out, so that the three
+  // widths are compared on the same terms (near_skin.h).
+  int64_t half = 0, same = 0, twice = 0;
   for (int i = b0; i < b1; ++i) {
     const Vec3 ri = pos[i];
     const double ai = gp.radiusOf<U>(i);
@@ -127,7 +129,9 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
       half += d2 < cutHalf * cutHalf;
       twice += d2 < cutTwice * cutTwice;
       const double cut = rs + skin;
-      if (d2 < cut * cut || hotI || hot[j]) {
+      const bool within = d2 < cut * cut;
+      same += within;
+      if (within || hotI || hot[j]) {
         if constexpr (PF) nearSpring[q] = shear[e];
         near[q++] = {e, i, j};
         return true;
@@ -147,7 +151,7 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
   }
   if (b0 < b1) {
     counts.half += half;
-    counts.same += q - off[b0];
+    counts.same += same;
     counts.twice += twice;
     counts.listEntries += off[b1] - off[b0];
   }
