@@ -533,8 +533,13 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
           if constexpr (Rot) omega[i] += (half * gp.invInertiaOf<U>(i)) * Tq;
           if constexpr (Drift) halfKickAndDrift(i, F, Tq, mdNear);
         }
-        force[i] = F;
-        if constexpr (Rot) torque[i] = Tq;
+        // With the next step's drift done here, no one reads the step's forces: the next pair
+        // forces start them afresh, and a region never ends after a drift without its forces
+        // (a list build stops it there, and the next region starts at the forces).
+        if constexpr (!Drift) {
+          force[i] = F;
+          if constexpr (Rot) torque[i] = Tq;
+        }
       }
     };
     bool drifted = false;  // this step's half kick and drift were done with the last kick
