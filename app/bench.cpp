@@ -68,6 +68,7 @@ int runBench(const BenchOptions& o) {
       // "drift_and_move_check" (and a near build's); before session 17 it was spread over the
       // stages, and those tables compare with these only in their sums.
       const StageTimings& st = tm.stages;
+      const double hotPerBuild = st.nearBuilds > 0 ? static_cast<double>(st.hotGrains) / st.nearBuilds : 0;
       const double us = 1e6 / static_cast<double>(std::max<int64_t>(1, st.steps));
       // The drift rides with the kick before it (simulation.cpp), so "drift_and_move_check" is
       // a region's first drift and each step's wait for the largest move.
@@ -86,7 +87,6 @@ int runBench(const BenchOptions& o) {
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
                     tm.nearPerParticle, tm.contactsPerParticle, perGrain, tm.activeThreads,
                     tm.activeThreads == 1 ? "" : "s");
-        const double hotPerBuild = st.nearBuilds > 0 ? static_cast<double>(st.hotGrains) / st.nearBuilds : 0;
         std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld, %.1f hot grains "
                     "a build, second skin %.3g d at the end), pair forces %.1f, walls %.1f, "
                     "gather+kick+drift %.1f, checks %.1f\n",
@@ -99,10 +99,7 @@ int runBench(const BenchOptions& o) {
                                           {"near_entries_per_particle", tm.nearPerParticle},
                                           {"contacts_per_particle", tm.contactsPerParticle},
                                           {"near_builds", tm.stages.nearBuilds},
-                                          {"hot_grains_a_near_build",
-                                           tm.stages.nearBuilds > 0 ? static_cast<double>(tm.stages.hotGrains) /
-                                                                          tm.stages.nearBuilds
-                                                                    : 0.0},
+                                          {"hot_grains_a_near_build", hotPerBuild},
                                           {"second_skin_at_end", tm.stages.nearSkin},
                                           {"ns_per_particle_step", 1e9 / tm.rate},
                                           {"active_threads_at_end", tm.activeThreads},

@@ -423,8 +423,8 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   // Slots 0 and 1: the largest squared move since the near build, at even and odd steps (a
   // thread that needs no one at step 4 can write the next step's before a slower one has read
   // this step's; the barrier keeps it within one step); kListMoveSlot: since the list build,
-  // at near builds; kHotSlot and the next: whether a hot grain went past the list's bound, at
-  // even and odd steps.
+  // at near builds; kHotSlot and the next: the hot grains' largest squared move since the list
+  // build, at even and odd steps.
   constexpr int kListMoveSlot = 2, kHotSlot = 3;
   s.threadMax.reserve(T, kHotSlot + 2);
   auto moveMaxima = [&s](int q) { return s.threadMax.region(q); };
@@ -556,7 +556,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         double hotMove2 = 0;
         for (int b = bFirst; b < bLast; ++b)
           hotMove2 = std::max(hotMove2, s.hot.maxMove2(b, s.blocks.blockStart[b], pos, buildPos));
-        moveMaxima(tid)[kHotSlot + parity] = hotMove2 > listHalf2 ? 1 : 0;
+        moveMaxima(tid)[kHotSlot + parity] = hotMove2;
         t += dt;
         ++stepsDone;
         sync();
@@ -564,7 +564,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         bool hotFar = false;
         for (int q = 0; q < T; ++q) {
           maxNear2 = std::max(maxNear2, moveMaxima(q)[parity]);
-          hotFar = hotFar || moveMaxima(q)[kHotSlot + parity] > 0;
+          hotFar = hotFar || moveMaxima(q)[kHotSlot + parity] > listHalf2;
         }
         // A hot grain past the list's bound: the near build checks the list first.
         nearDue = nearDue || maxNear2 > nearHalf2 || hotFar;
