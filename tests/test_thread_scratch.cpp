@@ -1,6 +1,6 @@
-// The threads' scratch on pages of their own (engine/src/thread_pages.h) and the one-way waits
-// between threads (engine/src/step_flags.h). That the step gives the same bits on 1 to 4
-// threads with them is tested on trajectories in test_threads.cpp.
+// The threads' scratch on pages of their own (engine/src/thread_pages.h), and the one-way waits
+// between threads and the barrier made of them (engine/src/step_flags.h). That the step gives
+// the same bits on 1 to 4 threads with them is tested on trajectories in test_threads.cpp.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -103,6 +103,37 @@ TEST(StepFlags, AWaiterSeesWhatTheEarlierThreadsWroteBeforeRaising) {
         for (int q = 0; q < t; ++q)
           if (value[2 * q + step % 2].v.load(std::memory_order_relaxed) != step) ++wrong[t];
         barrier.wait();
+      }
+    });
+  for (std::thread& th : team) th.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(wrong[t], 0) << "thread " << t;
+}
+
+// The flags as the step's barrier (raise, then wait for all): four threads, each a different
+// speed in turn, write their value of a round, meet, and read every other thread's value of
+// that round, then meet again before the next round overwrites it. A thread let through
+// before the slowest had raised would read the last round's value.
+TEST(StepFlags, RaisedByAllTheyAreABarrier) {
+  constexpr int kThreads = 4, kRounds = 5000;
+  StepFlags flags;
+  flags.reset(kThreads);
+  struct alignas(64) Slot { std::atomic<int64_t> v{0}; };
+  std::vector<Slot> value(kThreads);
+  std::vector<int64_t> wrong(kThreads, 0);
+  std::vector<std::thread> team;
+  for (int t = 0; t < kThreads; ++t)
+    team.emplace_back([&, t] {
+      int64_t barriers = 0;
+      for (int64_t round = 1; round <= kRounds; ++round) {
+        for (volatile int spin = 0; spin < (round % kThreads == t ? 400 : 0); spin = spin + 1) {
+        }
+        value[t].v.store(round, std::memory_order_relaxed);
+        flags.raise(t, ++barriers);
+        flags.waitForAll(kThreads, barriers);
+        for (int q = 0; q < kThreads; ++q)
+          if (value[q].v.load(std::memory_order_relaxed) != round) ++wrong[t];
+        flags.raise(t, ++barriers);
+        flags.waitForAll(kThreads, barriers);
       }
     });
   for (std::thread& th : team) th.join();

@@ -87,6 +87,7 @@ struct Simulation::Impl {
   int32_t candStart[ForceBlocks::kBlocks + 1] = {};  // first candidate of each block
   ThreadPages<double> threadMax;             // per thread: the largest moves of the step (runSteps)
   StepFlags pairDone;                        // per thread: the last step of its pair forces
+  StepFlags arrived;                         // per thread: the last barrier of the region it reached
   WallProgram program;
   double programStart = 0;
   double time = 0;
@@ -480,9 +481,12 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     int64_t stepsDone = in.steps;
     const bool clock = s.timing && tid == 0;
     StageClock sc(clock);
-    auto sync = [T] {
+    // The team's barrier, of flags (step_flags.h): each thread's n-th of the region.
+    int64_t barriers = 0;
+    auto sync = [T, tid, &s, &barriers] {
       if (T > 1) {
-#pragma omp barrier
+        s.arrived.raise(tid, ++barriers);
+        s.arrived.waitForAll(T, barriers);
       }
     };
     bool atForces = startAtForces;
@@ -659,6 +663,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     }
   };
   s.pairDone.reset(T);
+  s.arrived.reset(T);
   if (T <= 1) {
     body(0);
   } else {
@@ -888,7 +893,7 @@ size_t Simulation::memoryBytes() const {
   b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
        vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes() +
-       s.pairDone.bytes();
+       s.pairDone.bytes() + s.arrived.bytes();
   return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes() + s.hot.bytes();
 }
 
