@@ -63,10 +63,11 @@ int runBench(const BenchOptions& o) {
     for (int t : o.threads) {
       const Timing tm = timeSteps(pk, t, o.steps, {}, o.fixedTeam);
       const double perGrain = static_cast<double>(tm.engineBytes) / static_cast<double>(pk.state.particles.size());
-      // Stage times per step; thread 0's view. Thread 0 waits for no one after its pair forces
-      // (simulation.cpp), so with several threads the wait for the others falls in
-      // "drift_and_move_check" (and a near build's); before session 17 it was spread over the
-      // stages, and those tables compare with these only in their sums.
+      // Stage times per step; thread 0's view, then each thread's. Thread 0 waits for no one
+      // after its pair forces (simulation.cpp), so with several threads its wait for the others
+      // is at the barrier. Up to session 18 that wait fell in "drift_and_move_check" (and a near
+      // build's), and before session 17 it was spread over the stages: those tables compare
+      // with these only in their sums.
       const StageTimings& st = tm.stages;
       const double hotPerBuild = st.nearBuilds > 0 ? static_cast<double>(st.hotGrains) / st.nearBuilds : 0;
       const double us = 1e6 / static_cast<double>(std::max<int64_t>(1, st.steps));
@@ -78,7 +79,18 @@ int runBench(const BenchOptions& o) {
                                      {"pair_forces", st.pairForces * us},
                                      {"walls", st.walls * us},
                                      {"gather_kick_and_drift", st.kick * us},
+                                     {"barrier_wait", st.barrierWait * us},
                                      {"checks", st.checks * us}};
+      // Each thread's stages within the steps, with its two waits.
+      nlohmann::json perThread = nlohmann::json::array();
+      for (const StageTimings& th : tm.threadStages)
+        perThread.push_back({{"drift_and_move_check", th.drift * us},
+                             {"near_build", th.nearBuild * us},
+                             {"pair_forces", th.pairForces * us},
+                             {"walls", th.walls * us},
+                             {"wait_for_earlier_threads", th.flagWait * us},
+                             {"gather_kick_and_drift", th.kick * us},
+                             {"barrier_wait", th.barrierWait * us}});
       if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
                     "(%.2f s, %lld rebuilds, %.1f neighbours, %.1f near and %.2f contacts per particle, "
@@ -92,6 +104,14 @@ int runBench(const BenchOptions& o) {
                     "gather+kick+drift %.1f, checks %.1f\n",
                     st.drift * us, st.rebuild * us, st.nearBuild * us, static_cast<long long>(st.nearBuilds),
                     hotPerBuild, st.nearSkin, st.pairForces * us, st.walls * us, st.kick * us, st.checks * us);
+        if (t > 1)
+          for (size_t q = 0; q < tm.threadStages.size(); ++q) {
+            const StageTimings& th = tm.threadStages[q];
+            std::printf("      thread %zu: move check %.1f, near build %.1f, pair forces %.1f, walls %.1f, "
+                        "wait for earlier threads %.1f, gather+kick+drift %.1f, barrier wait %.1f\n",
+                        q, th.drift * us, th.nearBuild * us, th.pairForces * us, th.walls * us, th.flagWait * us,
+                        th.kick * us, th.barrierWait * us);
+          }
       }
       jc["threads"][std::to_string(t)] = {{"particle_steps_per_second", tm.rate}, {"seconds", tm.seconds},
                                           {"rebuilds", tm.rebuilds},
@@ -103,7 +123,8 @@ int runBench(const BenchOptions& o) {
                                           {"second_skin_at_end", tm.stages.nearSkin},
                                           {"ns_per_particle_step", 1e9 / tm.rate},
                                           {"active_threads_at_end", tm.activeThreads},
-                                          {"stage_microseconds_per_step", stages}};
+                                          {"stage_microseconds_per_step", stages},
+                                          {"thread_stage_microseconds_per_step", perThread}};
       jc["engine_bytes_per_particle"] = perGrain;
       if (std::string(cs.name) == "small" && t == 1) headline = tm.rate;
     }

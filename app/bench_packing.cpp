@@ -68,7 +68,7 @@ Timing timeSteps(const Packing& pk, int threads, int steps, const EngineAids::Ex
   for (const ContactRecord& r : sim.contacts()) contacts += r.kind == ContactKind::Pair;
   return {threads, s, n * steps / s, sim.rebuildCount() - r0,
           static_cast<double>(sim.neighborEntries()) / n, static_cast<double>(sim.nearEntries()) / n,
-          static_cast<double>(contacts) / n, stages,
+          static_cast<double>(contacts) / n, stages, sim.threadStageTimings(),
           sim.memoryBytes(), sim.activeThreads()};
 }
 

@@ -2,6 +2,7 @@
 // The packings `silodem bench` times, and how it times them.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "silodem/engine/simulation.h"
 
@@ -22,6 +23,7 @@ struct Timing {
   double nearPerParticle;  // list entries within the second skin, which the pair stage walks
   double contactsPerParticle;
   StageTimings stages;   // wall time per stage over the timed steps (thread 0's view)
+  std::vector<StageTimings> threadStages;  // each thread's stages within the steps
   size_t engineBytes;    // what the engine holds for the scene
   int activeThreads;     // the team the engine ended on
 };

@@ -28,6 +28,37 @@ bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 }  // namespace
 
+// Each thread's stage times (the bench's per-thread lines): the first thread never waits for
+// an earlier one, the second does its own pair forces, and thread 0's are what stageTimings()
+// reports. One thread has no waits at all.
+TEST(Threads, EachThreadTimesItsOwnStagesAndWaits) {
+  Simulation two = pour(2);
+  two.setAdaptiveThreads(false);
+  two.setStageTiming(true);
+  ASSERT_TRUE(two.step(2000));
+  const std::vector<StageTimings> perThread = two.threadStageTimings();
+  ASSERT_EQ(perThread.size(), 2u);
+  EXPECT_EQ(perThread[0].flagWait, 0.0);
+  for (const StageTimings& t : perThread) {
+    EXPECT_GT(t.pairForces, 0);
+    EXPECT_GT(t.kick, 0);
+    EXPECT_GE(t.barrierWait, 0);
+    EXPECT_GE(t.flagWait, 0);
+  }
+  EXPECT_GT(perThread[0].barrierWait + perThread[1].barrierWait, 0);
+  EXPECT_EQ(two.stageTimings().pairForces, perThread[0].pairForces);
+  EXPECT_EQ(two.stageTimings().barrierWait, perThread[0].barrierWait);
+
+  Simulation one = pour(1);
+  one.setStageTiming(true);
+  ASSERT_TRUE(one.step(2000));
+  const std::vector<StageTimings> alone = one.threadStageTimings();
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_GT(alone[0].pairForces, 0);
+  EXPECT_EQ(alone[0].barrierWait, 0.0);
+  EXPECT_EQ(alone[0].flagWait, 0.0);
+}
+
 TEST(Threads, OneAndTwoThreadsAreBitIdentical) {
   Simulation one = pour(1), two = pour(2);
   ASSERT_TRUE(one.step(15000));

@@ -101,7 +101,8 @@ struct Simulation::Impl {
   bool uniform = false;
   double uRadius = 0, uMass = 0, uInvMass = 0, uInvInertia = 0;
   bool timing = false;
-  StageTimings times;
+  StageTimings times;                    // the stages outside the steps' region, and its counts
+  ThreadPages<StageTimings> threadTimes;  // per thread, its stages within the region
   // The outside view (insertion order), refreshed when read after a change.
   mutable ParticleArrays pub;
   mutable bool pubStale = true;
@@ -479,14 +480,17 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
     // Every thread keeps the same clock and counter (the same operations on the same values).
     double t = in.time;
     int64_t stepsDone = in.steps;
-    const bool clock = s.timing && tid == 0;
-    StageClock sc(clock);
-    // The team's barrier, of flags (step_flags.h): each thread's n-th of the region.
+    StageClock sc(s.timing);
+    StageTimings& myTimes = *s.threadTimes.region(tid);
+    // The team's barrier, of flags (step_flags.h): each thread's n-th of the region. The time
+    // before it goes to `stage`, the wait to the barrier's own.
     int64_t barriers = 0;
-    auto sync = [T, tid, &s, &barriers] {
+    auto sync = [T, tid, &s, &barriers, &sc, &myTimes](double& stage) {
       if (T > 1) {
+        sc.lap(stage);
         s.arrived.raise(tid, ++barriers);
         s.arrived.waitForAll(T, barriers);
+        sc.lap(myTimes.barrierWait);
       }
     };
     bool atForces = startAtForces;
@@ -563,7 +567,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         moveMaxima(tid)[kHotSlot + parity] = hotMove2;
         t += dt;
         ++stepsDone;
-        sync();
+        sync(myTimes.drift);
         double maxNear2 = 0;
         bool hotFar = false;
         for (int q = 0; q < T; ++q) {
@@ -578,7 +582,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
         } else {
           nearAge = -1;  // moves against positions of another numbering, or none
         }
-        sc.lap(s.times.drift);
+        sc.lap(myTimes.drift);
         if (forced || reorderDue(stepsDone)) { rebuild = true; moved = forced; break; }
       }
       if (nearDue) {
@@ -602,10 +606,10 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
           moveBounds(chooser.choose(last, nearSeen2, nearAge), nearHalf2, listHalf2);
           nearAge = -1;  // chosen: a list build in between does not choose again
         }
-        sync();
+        sync(myTimes.drift);
         moved = false;
         for (int q = 0; q < T; ++q) moved = moved || moveMaxima(q)[kListMoveSlot] > listHalf2;
-        sc.lap(s.times.drift);
+        sc.lap(myTimes.drift);
         if (moved) { rebuild = true; break; }
         // Each thread its own grains: no barrier, since the forces of a grain read only its
         // own near entries (and the positions, made current by the drift's barrier, or by the
@@ -628,29 +632,33 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
           // Every block's count is in: written before the barrier, and again only at the next build.
           for (int b = 0; b < ForceBlocks::kBlocks; ++b) s.times.hotGrains += s.hot.count[b];
         }
-        sc.lap(s.times.nearBuild);
+        sc.lap(myTimes.nearBuild);
       }
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
       for (int b = bFirst; b < bLast; ++b) pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
       const int64_t step = k + 1;  // this step's number in the region, from 1
       s.pairDone.raise(tid, step);
-      sc.lap(s.times.pairForces);
+      sc.lap(myTimes.pairForces);
       // Block by block, so that a candidate's lane does not depend on the team.
       for (int b = bFirst; b < bLast; ++b)
         sideWallForces<L, WF, Rot>(wd, s.candStart[b], s.candStart[b + 1], vWall,
                                    [&s](int i, uint8_t flags, Vec3& F, Vec3& Tq) {
                                      s.floorContact<L, WF, true>(i, flags, F, Tq, nullptr, nullptr);
                                    });
-      sc.lap(s.times.walls);
+      sc.lap(myTimes.walls);
       ++k;
-      s.pairDone.waitForEarlier(tid, step);
+      // The first thread waits for no one: its wait stays zero.
+      if (tid > 0) {
+        s.pairDone.waitForEarlier(tid, step);
+        sc.lap(myTimes.flagWait);
+      }
       // Not after the region's last step: the caller reads its velocities and forces.
       drifted = k < maxSteps;
       mdNear = 0;
       if (drifted) gatherAndKick(std::true_type{});
       else gatherAndKick(std::false_type{});
-      sc.lap(s.times.kick);
+      sc.lap(myTimes.kick);
     }
     // Outside the steps the list's springs are the springs (near_list.h).
     if (nearValid)
@@ -664,6 +672,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   };
   s.pairDone.reset(T);
   s.arrived.reset(T);
+  s.threadTimes.reserve(T, 1);
   if (T <= 1) {
     body(0);
   } else {
@@ -875,11 +884,29 @@ int Simulation::activeThreads() const { return impl_->teams.active(); }
 void Simulation::setStageTiming(bool on) {
   impl_->timing = on;
   impl_->times = {};
+  impl_->threadTimes.reserve(std::max(1, impl_->cfg.threads), 1);
+  for (int t = 0; t < impl_->threadTimes.threads(); ++t) *impl_->threadTimes.region(t) = {};
 }
 StageTimings Simulation::stageTimings() const {
   StageTimings t = impl_->times;
+  if (impl_->threadTimes.threads() > 0) {
+    const StageTimings& first = *impl_->threadTimes.region(0);
+    t.drift = first.drift;
+    t.nearBuild = first.nearBuild;
+    t.pairForces = first.pairForces;
+    t.walls = first.walls;
+    t.kick = first.kick;
+    t.barrierWait = first.barrierWait;
+    t.flagWait = first.flagWait;
+  }
   t.nearSkin = impl_->nearSkin.skin();
   return t;
+}
+std::vector<StageTimings> Simulation::threadStageTimings() const {
+  const int n = std::min(std::max(1, impl_->cfg.threads), impl_->threadTimes.threads());
+  std::vector<StageTimings> v;
+  for (int t = 0; t < n; ++t) v.push_back(*impl_->threadTimes.region(t));
+  return v;
 }
 
 size_t Simulation::memoryBytes() const {
@@ -892,7 +919,7 @@ size_t Simulation::memoryBytes() const {
          vb(a->invMass) + vb(a->invInertia) + vb(a->immobile) + vb(a->mass) + vb(a->id);
   b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
-       vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes() +
+       vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes() + s.threadTimes.bytes() +
        s.pairDone.bytes() + s.arrived.bytes();
   return b + s.list.bytes() + s.blocks.bytes() + s.near.bytes() + s.hot.bytes();
 }

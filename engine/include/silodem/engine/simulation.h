@@ -77,10 +77,13 @@ struct EngineState {
   int64_t rebuildCount = 0;
 };
 
-// Wall time of each stage of the step, summed since timing was switched on (bench only; the
-// times are those of thread 0, waits for the other threads included).
+// Wall time of each stage of the step, summed since timing was switched on (bench only).
+// stageTimings() gives thread 0's; threadStageTimings() each thread's stages within the steps
+// (drift, nearBuild, pairForces, walls, kick and the two waits). The waits: at the barrier
+// for all the other threads, and before the gather for the earlier threads' pair forces.
 struct StageTimings {
   double drift = 0, rebuild = 0, nearBuild = 0, pairForces = 0, walls = 0, kick = 0, checks = 0;
+  double barrierWait = 0, flagWait = 0;
   int64_t steps = 0, rebuilds = 0, nearBuilds = 0;
   int64_t hotGrains = 0;  // hot grains over all near builds (engine/src/hot_grains.h)
   double nearSkin = 0;  // d: the second skin's width in force when read (engine/src/near_skin.h)
@@ -150,6 +153,7 @@ class Simulation {
   // bytes the engine holds for this scene.
   void setStageTiming(bool on);
   StageTimings stageTimings() const;
+  std::vector<StageTimings> threadStageTimings() const;  // one per thread the steps may run on
   size_t memoryBytes() const;
 
   EngineState saveState() const;
