@@ -72,7 +72,8 @@ int runBench(const BenchOptions& o) {
       const double hotPerBuild = st.nearBuilds > 0 ? static_cast<double>(st.hotGrains) / st.nearBuilds : 0;
       const double us = 1e6 / static_cast<double>(std::max<int64_t>(1, st.steps));
       // The drift rides with the kick before it (simulation.cpp), so "drift_and_move_check" is
-      // a region's first drift and each step's wait for the largest move.
+      // a region's first drift and each step's move check; the wait there for the other
+      // threads' largest moves is "barrier_wait".
       const nlohmann::json stages = {{"drift_and_move_check", st.drift * us},
                                      {"list_build", st.rebuild * us},
                                      {"near_build", st.nearBuild * us},
@@ -81,16 +82,21 @@ int runBench(const BenchOptions& o) {
                                      {"gather_kick_and_drift", st.kick * us},
                                      {"barrier_wait", st.barrierWait * us},
                                      {"checks", st.checks * us}};
-      // Each thread's stages within the steps, with its two waits.
+      // Each thread's stages within the steps, with its two waits, per step it ran (the team
+      // may have run some steps on fewer threads).
       nlohmann::json perThread = nlohmann::json::array();
-      for (const StageTimings& th : tm.threadStages)
-        perThread.push_back({{"drift_and_move_check", th.drift * us},
-                             {"near_build", th.nearBuild * us},
-                             {"pair_forces", th.pairForces * us},
-                             {"walls", th.walls * us},
-                             {"wait_for_earlier_threads", th.flagWait * us},
-                             {"gather_kick_and_drift", th.kick * us},
-                             {"barrier_wait", th.barrierWait * us}});
+      auto threadUs = [](const StageTimings& th) { return 1e6 / static_cast<double>(std::max<int64_t>(1, th.steps)); };
+      for (const StageTimings& th : tm.threadStages) {
+        const double ut = threadUs(th);
+        perThread.push_back({{"steps", th.steps},
+                             {"drift_and_move_check", th.drift * ut},
+                             {"near_build", th.nearBuild * ut},
+                             {"pair_forces", th.pairForces * ut},
+                             {"walls", th.walls * ut},
+                             {"wait_for_earlier_threads", th.flagWait * ut},
+                             {"gather_kick_and_drift", th.kick * ut},
+                             {"barrier_wait", th.barrierWait * ut}});
+      }
       if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
                     "(%.2f s, %lld rebuilds, %.1f neighbours, %.1f near and %.2f contacts per particle, "
@@ -101,16 +107,19 @@ int runBench(const BenchOptions& o) {
                     tm.activeThreads == 1 ? "" : "s");
         std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld, %.1f hot grains "
                     "a build, second skin %.3g d at the end), pair forces %.1f, walls %.1f, "
-                    "gather+kick+drift %.1f, checks %.1f\n",
+                    "gather+kick+drift %.1f, barrier wait %.1f, checks %.1f\n",
                     st.drift * us, st.rebuild * us, st.nearBuild * us, static_cast<long long>(st.nearBuilds),
-                    hotPerBuild, st.nearSkin, st.pairForces * us, st.walls * us, st.kick * us, st.checks * us);
+                    hotPerBuild, st.nearSkin, st.pairForces * us, st.walls * us, st.kick * us, st.barrierWait * us,
+                    st.checks * us);
         if (t > 1)
           for (size_t q = 0; q < tm.threadStages.size(); ++q) {
             const StageTimings& th = tm.threadStages[q];
-            std::printf("      thread %zu: move check %.1f, near build %.1f, pair forces %.1f, walls %.1f, "
-                        "wait for earlier threads %.1f, gather+kick+drift %.1f, barrier wait %.1f\n",
-                        q, th.drift * us, th.nearBuild * us, th.pairForces * us, th.walls * us, th.flagWait * us,
-                        th.kick * us, th.barrierWait * us);
+            const double ut = threadUs(th);
+            std::printf("      thread %zu (%lld of %lld steps): move check %.1f, near build %.1f, pair forces %.1f, "
+                        "walls %.1f, wait for earlier threads %.1f, gather+kick+drift %.1f, barrier wait %.1f\n",
+                        q, static_cast<long long>(th.steps), static_cast<long long>(st.steps), th.drift * ut,
+                        th.nearBuild * ut, th.pairForces * ut, th.walls * ut, th.flagWait * ut, th.kick * ut,
+                        th.barrierWait * ut);
           }
       }
       jc["threads"][std::to_string(t)] = {{"particle_steps_per_second", tm.rate}, {"seconds", tm.seconds},

@@ -109,35 +109,40 @@ TEST(StepFlags, AWaiterSeesWhatTheEarlierThreadsWroteBeforeRaising) {
   for (int t = 0; t < kThreads; ++t) EXPECT_EQ(wrong[t], 0) << "thread " << t;
 }
 
-// The flags as the step's barrier (raise, then wait for all): four threads, each a different
-// speed in turn, write their value of a round, meet, and read every other thread's value of
-// that round, then meet again before the next round overwrites it. A thread let through
-// before the slowest had raised would read the last round's value.
+// The flags as the step's barrier (raise, then wait for all): each thread, a different one
+// the slowest in turn, writes its value of a round, meets the others, reads every other
+// thread's value of that round, and meets them again before the next round overwrites it. A
+// thread let through before the slowest had raised would read the last round's value. Then
+// the flags are lowered and a smaller team does the same: flags left up by the first team
+// would let the second through at once.
 TEST(StepFlags, RaisedByAllTheyAreABarrier) {
-  constexpr int kThreads = 4, kRounds = 5000;
   StepFlags flags;
-  flags.reset(kThreads);
   struct alignas(64) Slot { std::atomic<int64_t> v{0}; };
-  std::vector<Slot> value(kThreads);
-  std::vector<int64_t> wrong(kThreads, 0);
-  std::vector<std::thread> team;
-  for (int t = 0; t < kThreads; ++t)
-    team.emplace_back([&, t] {
-      int64_t barriers = 0;
-      for (int64_t round = 1; round <= kRounds; ++round) {
-        for (volatile int spin = 0; spin < (round % kThreads == t ? 400 : 0); spin = spin + 1) {
+  for (const int threads : {3, 2}) {
+    SCOPED_TRACE(threads);
+    constexpr int kRounds = 2000;
+    flags.reset(threads);
+    std::vector<Slot> value(threads);
+    std::vector<int64_t> wrong(threads, 0);
+    std::vector<std::thread> team;
+    for (int t = 0; t < threads; ++t)
+      team.emplace_back([&, t] {
+        int64_t barriers = 0;
+        for (int64_t round = 1; round <= kRounds; ++round) {
+          for (volatile int spin = 0; spin < (round % threads == t ? 400 : 0); spin = spin + 1) {
+          }
+          value[t].v.store(round, std::memory_order_relaxed);
+          flags.raise(t, ++barriers);
+          flags.waitForAll(threads, barriers);
+          for (int q = 0; q < threads; ++q)
+            if (value[q].v.load(std::memory_order_relaxed) != round) ++wrong[t];
+          flags.raise(t, ++barriers);
+          flags.waitForAll(threads, barriers);
         }
-        value[t].v.store(round, std::memory_order_relaxed);
-        flags.raise(t, ++barriers);
-        flags.waitForAll(kThreads, barriers);
-        for (int q = 0; q < kThreads; ++q)
-          if (value[q].v.load(std::memory_order_relaxed) != round) ++wrong[t];
-        flags.raise(t, ++barriers);
-        flags.waitForAll(kThreads, barriers);
-      }
-    });
-  for (std::thread& th : team) th.join();
-  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(wrong[t], 0) << "thread " << t;
+      });
+    for (std::thread& th : team) th.join();
+    for (int t = 0; t < threads; ++t) EXPECT_EQ(wrong[t], 0) << "thread " << t;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // partition, so any thread count gives bit-identical trajectories.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstring>
 #include <random>
 
@@ -29,34 +30,48 @@ bool sameBits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 }  // namespace
 
 // Each thread's stage times (the bench's per-thread lines): the first thread never waits for
-// an earlier one, the second does its own pair forces, and thread 0's are what stageTimings()
-// reports. One thread has no waits at all.
+// an earlier one, both do their own pair forces and count their own steps, and the laps of
+// thread 0 and the serial stages fit in the wall time of the steps (a wait counted twice would
+// not). One thread has no waits at all. A team that grows keeps what was timed before.
 TEST(Threads, EachThreadTimesItsOwnStagesAndWaits) {
   Simulation two = pour(2);
   two.setAdaptiveThreads(false);
   two.setStageTiming(true);
+  const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(two.step(2000));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::vector<StageTimings> perThread = two.threadStageTimings();
   ASSERT_EQ(perThread.size(), 2u);
   EXPECT_EQ(perThread[0].flagWait, 0.0);
   for (const StageTimings& t : perThread) {
+    EXPECT_EQ(t.steps, 2000);
     EXPECT_GT(t.pairForces, 0);
     EXPECT_GT(t.kick, 0);
-    EXPECT_GE(t.barrierWait, 0);
-    EXPECT_GE(t.flagWait, 0);
   }
-  EXPECT_GT(perThread[0].barrierWait + perThread[1].barrierWait, 0);
-  EXPECT_EQ(two.stageTimings().pairForces, perThread[0].pairForces);
-  EXPECT_EQ(two.stageTimings().barrierWait, perThread[0].barrierWait);
+  const StageTimings st = two.stageTimings();
+  EXPECT_EQ(st.pairForces, perThread[0].pairForces);
+  const double laps = st.drift + st.rebuild + st.nearBuild + st.pairForces + st.walls + st.kick + st.checks +
+                      st.barrierWait + st.flagWait;
+  EXPECT_LE(laps, wall);
+  EXPECT_GT(laps, 0.5 * wall);
 
   Simulation one = pour(1);
   one.setStageTiming(true);
-  ASSERT_TRUE(one.step(2000));
+  ASSERT_TRUE(one.step(1000));
   const std::vector<StageTimings> alone = one.threadStageTimings();
   ASSERT_EQ(alone.size(), 1u);
   EXPECT_GT(alone[0].pairForces, 0);
   EXPECT_EQ(alone[0].barrierWait, 0.0);
   EXPECT_EQ(alone[0].flagWait, 0.0);
+  const double before = alone[0].pairForces;
+  one.setThreads(2);
+  one.setAdaptiveThreads(false);
+  ASSERT_TRUE(one.step(1000));
+  const std::vector<StageTimings> grown = one.threadStageTimings();
+  ASSERT_EQ(grown.size(), 2u);
+  EXPECT_GT(grown[0].pairForces, before);
+  EXPECT_EQ(grown[0].steps, 2000);
+  EXPECT_EQ(grown[1].steps, 1000);
 }
 
 TEST(Threads, OneAndTwoThreadsAreBitIdentical) {

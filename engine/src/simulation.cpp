@@ -659,6 +659,7 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       if (drifted) gatherAndKick(std::true_type{});
       else gatherAndKick(std::false_type{});
       sc.lap(myTimes.kick);
+      if (s.timing) ++myTimes.steps;  // the steps this thread ran
     }
     // Outside the steps the list's springs are the springs (near_list.h).
     if (nearValid)
@@ -672,7 +673,13 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   };
   s.pairDone.reset(T);
   s.arrived.reset(T);
-  s.threadTimes.reserve(T, 1);
+  if (T > s.threadTimes.threads()) {
+    // Growing clears the regions: what the threads have timed so far is kept.
+    std::vector<StageTimings> kept;
+    for (int q = 0; q < s.threadTimes.threads(); ++q) kept.push_back(*s.threadTimes.region(q));
+    s.threadTimes.reserve(T, 1);
+    for (size_t q = 0; q < kept.size(); ++q) *s.threadTimes.region(static_cast<int>(q)) = kept[q];
+  }
   if (T <= 1) {
     body(0);
   } else {
@@ -884,7 +891,7 @@ int Simulation::activeThreads() const { return impl_->teams.active(); }
 void Simulation::setStageTiming(bool on) {
   impl_->timing = on;
   impl_->times = {};
-  impl_->threadTimes.reserve(std::max(1, impl_->cfg.threads), 1);
+  impl_->threadTimes.reserve(std::min(std::max(1, impl_->cfg.threads), ForceBlocks::kBlocks), 1);
   for (int t = 0; t < impl_->threadTimes.threads(); ++t) *impl_->threadTimes.region(t) = {};
 }
 StageTimings Simulation::stageTimings() const {
@@ -903,7 +910,8 @@ StageTimings Simulation::stageTimings() const {
   return t;
 }
 std::vector<StageTimings> Simulation::threadStageTimings() const {
-  const int n = std::min(std::max(1, impl_->cfg.threads), impl_->threadTimes.threads());
+  // A team has at most one thread a force block (runSteps).
+  const int n = std::min({std::max(1, impl_->cfg.threads), ForceBlocks::kBlocks, impl_->threadTimes.threads()});
   std::vector<StageTimings> v;
   for (int t = 0; t < n; ++t) v.push_back(*impl_->threadTimes.region(t));
   return v;

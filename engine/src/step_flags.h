@@ -16,14 +16,26 @@ namespace silodem {
 class StepFlags {
  public:
   // Spins before each yield of the processor: a thread waiting for one that the scheduler has
-  // taken off its core gives the core back instead of spinning through a time slice.
+  // taken off its core gives the core back instead of spinning through a time slice. With more
+  // threads than the process may run at once, the one waited for is often off its core: then
+  // the waiter yields almost at once (libgomp likewise cuts its spinning when oversubscribed;
+  // 4 threads on 2 cores took 2 to 5 times longer with the long spin).
   static constexpr int kSpinsBeforeYield = 1 << 14;
+  static constexpr int kSpinsWhenOversubscribed = 64;
+  static int spinsFor(int threads) {
+    static const int cores = [] {
+      cpu_set_t set;
+      return sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : 1;
+    }();
+    return threads > cores ? kSpinsWhenOversubscribed : kSpinsBeforeYield;
+  }
 
-  // Room for `threads` flags, all lowered. Call outside the threads' region: its start makes
-  // the lowered flags visible to all of them.
+  // Room for `threads` flags, all lowered, and the spins before a yield for that team. Call
+  // outside the threads' region: its start makes the lowered flags visible to all of them.
   void reset(int threads) {
     flags_.reserve(threads, 1);
     for (int t = 0; t < threads; ++t) *flags_.region(t) = 0;
+    spins_ = spinsFor(threads);
   }
   size_t bytes() const { return flags_.bytes(); }
   // Thread t has finished `step`: what it wrote before is visible to whoever sees the flag.
@@ -46,7 +58,7 @@ class StepFlags {
 #if defined(__x86_64__) || defined(__i386__)
         __builtin_ia32_pause();
 #endif
-        if (++spins == kSpinsBeforeYield) {
+        if (++spins == spins_) {
           spins = 0;
           sched_yield();
         }
@@ -55,6 +67,7 @@ class StepFlags {
   }
 
   ThreadPages<int64_t> flags_;
+  int spins_ = kSpinsBeforeYield;
 };
 
 }  // namespace silodem

@@ -79,8 +79,9 @@ struct EngineState {
 
 // Wall time of each stage of the step, summed since timing was switched on (bench only).
 // stageTimings() gives thread 0's; threadStageTimings() each thread's stages within the steps
-// (drift, nearBuild, pairForces, walls, kick and the two waits). The waits: at the barrier
-// for all the other threads, and before the gather for the earlier threads' pair forces.
+// (drift, nearBuild, pairForces, walls, kick and the two waits), with `steps` the steps that
+// thread ran (a team may change size). The waits: at the barrier for all the other threads,
+// and before the gather for the earlier threads' pair forces.
 struct StageTimings {
   double drift = 0, rebuild = 0, nearBuild = 0, pairForces = 0, walls = 0, kick = 0, checks = 0;
   double barrierWait = 0, flagWait = 0;
