@@ -30,6 +30,13 @@ std::pair<double, double> twoOneThreadRunsAtOnce(const Packing& pk, int steps, d
   return {a.rate / alone, b.rate / alone};
 }
 
+// The stages a thread times within the steps' region, in us a step (`us`: 1e6 / steps).
+nlohmann::json stagesWithinTheSteps(const StageTimings& st, double us) {
+  return {{"drift_and_move_check", st.drift * us}, {"near_build", st.nearBuild * us},
+          {"pair_forces", st.pairForces * us},     {"walls", st.walls * us},
+          {"gather_kick_and_drift", st.kick * us}, {"barrier_wait", st.barrierWait * us}};
+}
+
 void writeLammpsData(const Packing& pk, const std::string& path) {
   studies::writeFileAtomic(path, studies::lammpsDataText(pk.state.particles, pk.radius, 0.0,
                                                          "silodem bench packing: type 1 mobile, type 2 immobile base"));
@@ -74,28 +81,18 @@ int runBench(const BenchOptions& o) {
       // The drift rides with the kick before it (simulation.cpp), so "drift_and_move_check" is
       // a region's first drift and each step's move check; the wait there for the other
       // threads' largest moves is "barrier_wait".
-      const nlohmann::json stages = {{"drift_and_move_check", st.drift * us},
-                                     {"list_build", st.rebuild * us},
-                                     {"near_build", st.nearBuild * us},
-                                     {"pair_forces", st.pairForces * us},
-                                     {"walls", st.walls * us},
-                                     {"gather_kick_and_drift", st.kick * us},
-                                     {"barrier_wait", st.barrierWait * us},
-                                     {"checks", st.checks * us}};
+      nlohmann::json stages = stagesWithinTheSteps(st, us);
+      stages["list_build"] = st.rebuild * us;
+      stages["checks"] = st.checks * us;
       // Each thread's stages within the steps, with its two waits, per step it ran (the team
       // may have run some steps on fewer threads).
       nlohmann::json perThread = nlohmann::json::array();
       auto threadUs = [](const StageTimings& th) { return 1e6 / static_cast<double>(std::max<int64_t>(1, th.steps)); };
       for (const StageTimings& th : tm.threadStages) {
-        const double ut = threadUs(th);
-        perThread.push_back({{"steps", th.steps},
-                             {"drift_and_move_check", th.drift * ut},
-                             {"near_build", th.nearBuild * ut},
-                             {"pair_forces", th.pairForces * ut},
-                             {"walls", th.walls * ut},
-                             {"wait_for_earlier_threads", th.flagWait * ut},
-                             {"gather_kick_and_drift", th.kick * ut},
-                             {"barrier_wait", th.barrierWait * ut}});
+        nlohmann::json j = stagesWithinTheSteps(th, threadUs(th));
+        j["steps"] = th.steps;
+        j["wait_for_earlier_threads"] = th.flagWait * threadUs(th);
+        perThread.push_back(j);
       }
       if (!o.json) {
         std::printf("%-5s N=%zu R=%g threads=%d steps=%d skin=%g: %.3g particle-steps/s "
