@@ -102,10 +102,13 @@ int runBench(const BenchOptions& o) {
                     tm.seconds, static_cast<long long>(tm.rebuilds), tm.neighborsPerParticle,
                     tm.nearPerParticle, tm.contactsPerParticle, perGrain, tm.activeThreads,
                     tm.activeThreads == 1 ? "" : "s");
-        std::printf("      us a step: move check %.1f, list build %.1f, near build %.1f (%lld, %.1f hot grains "
+        std::printf("      us a step: move check %.1f, list build %.1f (renumberings %lld, %lld more found in "
+                    "order), near build %.1f (%lld, %.1f hot grains "
                     "a build, second skin %.3g d at the end), pair forces %.1f, walls %.1f, "
                     "gather+kick+drift %.1f, barrier wait %.1f, checks %.1f\n",
-                    st.drift * us, st.rebuild * us, st.nearBuild * us, static_cast<long long>(st.nearBuilds),
+                    st.drift * us, st.rebuild * us, static_cast<long long>(st.renumberings),
+                    static_cast<long long>(st.renumberingsInOrder), st.nearBuild * us,
+                    static_cast<long long>(st.nearBuilds),
                     hotPerBuild, st.nearSkin, st.pairForces * us, st.walls * us, st.kick * us, st.barrierWait * us,
                     st.checks * us);
         if (t > 1)
@@ -125,6 +128,8 @@ int runBench(const BenchOptions& o) {
                                           {"near_entries_per_particle", tm.nearPerParticle},
                                           {"contacts_per_particle", tm.contactsPerParticle},
                                           {"near_builds", tm.stages.nearBuilds},
+                                          {"renumberings", tm.stages.renumberings},
+                                          {"renumberings_found_in_order", tm.stages.renumberingsInOrder},
                                           {"hot_grains_a_near_build", hotPerBuild},
                                           {"second_skin_at_end", tm.stages.nearSkin},
                                           {"ns_per_particle_step", 1e9 / tm.rate},

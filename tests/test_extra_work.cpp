@@ -228,3 +228,25 @@ TEST(ExtraWork, AHotGrainsMovesAreCheckedAgainstTheList) {
     EXPECT_LT(hot.stageTimings().nearBuilds, cold.stageTimings().nearBuilds);
   }
 }
+
+// A renumbering due when the grains are already in spatial order keeps the list, the blocks and
+// the near entries (simulation.cpp); renumbering anyway gives the same bits. A column poured
+// and left to settle: late in the run the renumberings find the grains in order.
+TEST(ExtraWork, KeepingAnOrderAlreadySpatialChangesNothing) {
+  auto settled = [](bool renumberAnyway) {
+    SceneConfig c;
+    c.cylinderRadius = 4;
+    EngineAids aids;
+    aids.renumberInOrder = renumberAnyway;
+    Simulation sim = studies::baseAndColumn(c, 300, 5, 3.0, 1.1, aids);
+    EXPECT_TRUE(sim.step(80000));  // in order from about step 65,000 on
+    return sim;
+  };
+  const Simulation kept = settled(false), renumbered = settled(true);
+  expectSameTrajectory(kept, renumbered);
+  const StageTimings t = kept.stageTimings();
+  EXPECT_GT(t.renumberingsInOrder, 0);
+  EXPECT_GT(t.renumberings, 0);  // the first, and while the column falls
+  EXPECT_EQ(renumbered.stageTimings().renumberingsInOrder, 0);
+  EXPECT_EQ(t.renumberings + t.renumberingsInOrder, renumbered.stageTimings().renumberings);
+}

@@ -121,7 +121,7 @@ struct Simulation::Impl {
   void classify();
   void ensureSizes();
   void rebuild(bool reorder, bool fromNow);
-  void reorderParticles();
+  bool reorderParticles();  // false: already in spatial order, nothing renumbered
   void findWallCandidates();
   TeamChooser teams;
   int team = 1;  // threads of the chunk being run (see TeamChooser)
@@ -218,29 +218,35 @@ void Simulation::Impl::resetNearSkin() {
 // (or on forced rebuilds) keeps the trajectory independent of both, bit for bit.
 bool Simulation::Impl::reorderDue(int64_t step) { return step % kReorderEvery == 0; }
 
-void Simulation::Impl::reorderParticles() {
+bool Simulation::Impl::reorderParticles() {
   double rmax = 0;
   for (double a : p.radius) rmax = std::max(rmax, a);
   // Cells one grain wide: the order must not depend on the skin (see reorderDue).
   const std::vector<int32_t> perm = spatialOrder(p.pos, p.immobile, 2 * rmax);
   const int n = static_cast<int>(perm.size());
-  newIndex_.resize(n);
-  for (int k = 0; k < n; ++k) newIndex_[perm[k]] = k;
-  list.seedsRenumbered(&newIndex_, n, seeds_);
-  std::vector<Vec3> sv;
-  std::vector<double> sd;
-  std::vector<uint8_t> su;
-  std::vector<int64_t> si;
-  std::vector<int32_t> s32;
-  for (auto* v : {&p.pos, &p.vel, &p.omega, &p.force, &p.torque, &side.springs, &floor.springs, &list.buildPos})
-    permute(*v, perm, sv);
-  for (auto* v : {&p.radius, &p.invMass, &p.invInertia, &p.mass, &side.fz, &floor.fz}) permute(*v, perm, sd);
-  permute(p.immobile, perm, su);
-  permute(p.id, perm, si);
-  permute(order, perm, s32);
-  for (int k = 0; k < n; ++k) slotOf[order[k]] = k;
+  bool inOrder = !aids.renumberInOrder;
+  for (int k = 0; k < n && inOrder; ++k) inOrder = perm[k] == k;
+  if (!inOrder) {
+    newIndex_.resize(n);
+    for (int k = 0; k < n; ++k) newIndex_[perm[k]] = k;
+    list.seedsRenumbered(&newIndex_, n, seeds_);
+    std::vector<Vec3> sv;
+    std::vector<double> sd;
+    std::vector<uint8_t> su;
+    std::vector<int64_t> si;
+    std::vector<int32_t> s32;
+    for (auto* v : {&p.pos, &p.vel, &p.omega, &p.force, &p.torque, &side.springs, &floor.springs, &list.buildPos})
+      permute(*v, perm, sv);
+    for (auto* v : {&p.radius, &p.invMass, &p.invInertia, &p.mass, &side.fz, &floor.fz}) permute(*v, perm, sd);
+    permute(p.immobile, perm, su);
+    permute(p.id, perm, si);
+    permute(order, perm, s32);
+    for (int k = 0; k < n; ++k) slotOf[order[k]] = k;
+  }
+  // In order or renumbered, the mobile grains come first (a new scene may be in order).
   nMobile = 0;
   for (int k = 0; k < n; ++k) nMobile += p.immobile[k] ? 0 : 1;
+  return !inOrder;
 }
 
 void Simulation::Impl::findWallCandidates() {
@@ -285,8 +291,14 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   // every 1,000 steps that cost one thread up to a tenth of its time. The list does not
   // depend on the thread count.
   const int threads = std::min(cfg.threads, team);
-  if (reorder) reorderParticles();
-  else list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
+  const bool renumbered = reorder && reorderParticles();
+  if (reorder) ++(renumbered ? times.renumberings : times.renumberingsInOrder);
+  // A renumbering that found the grains in order (a packing at rest, a slow wall) would build
+  // the same list from the same positions, the same blocks and the same wall candidates: the
+  // steps go on with what they have, the near entries and hot grains too, and the forces are
+  // the same bits (a test compares it with the renumbering done anyway).
+  if (reorder && !renumbered && !fromNow && !listDirty && list.buildPos.size() == n) return;
+  if (!renumbered) list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
   if (fromNow || list.buildPos.size() != n) {
     list.build(p.pos, p, cfg.skin, threads, &seeds_);
   } else {

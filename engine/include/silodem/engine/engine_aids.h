@@ -15,6 +15,9 @@ struct EngineAids {
   // No hot grains (engine/src/hot_grains.h): every grain's moves decide when the near entries
   // are built. The bits must not depend on it.
   bool noHotGrains = false;
+  // Renumber the grains at every scheduled reordering even when they are already in spatial
+  // order (the engine then keeps its list, simulation.cpp). The bits must not depend on it.
+  bool renumberInOrder = false;
   // Work the scene does not need (`silodem bench --savings`), done anyway to measure what
   // skipping it saves.
   struct ExtraWork {

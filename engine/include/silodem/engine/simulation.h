@@ -87,6 +87,9 @@ struct StageTimings {
   double barrierWait = 0, flagWait = 0;
   int64_t steps = 0, rebuilds = 0, nearBuilds = 0;
   int64_t hotGrains = 0;  // hot grains over all near builds (engine/src/hot_grains.h)
+  // Spatial renumberings due (every 1,000 steps and after grains were added): done, and found
+  // already in order (then nothing is rebuilt).
+  int64_t renumberings = 0, renumberingsInOrder = 0;
   double nearSkin = 0;  // d: the second skin's width in force when read (engine/src/near_skin.h)
 };
 
