@@ -15,10 +15,10 @@ using namespace silodem;
 
 namespace {
 
-ParticleArrays randomDense(int n, double box, uint64_t seed, double immobileFraction) {
+EngineParticles randomDense(int n, double box, uint64_t seed, double immobileFraction) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, box), ur(0.4, 0.6), uf(0, 1);
-  ParticleArrays p;
+  EngineParticles p;
   for (int i = 0; i < n; ++i) {
     p.pos.push_back({u(rng), u(rng), u(rng)});
     p.radius.push_back(ur(rng));
@@ -34,7 +34,7 @@ class NeighborComplete : public ::testing::TestWithParam<int> {};
 TEST_P(NeighborComplete, EqualsBruteForce) {
   const int seed = GetParam();
   const int n = 1500;
-  const ParticleArrays p = randomDense(n, 10.0, seed, seed % 2 ? 0.2 : 0.0);
+  const EngineParticles p = randomDense(n, 10.0, seed, seed % 2 ? 0.2 : 0.0);
   const double skin = 0.1 + 0.1 * (seed % 3);
   for (int threads : {1, 2}) {
     NeighborList list;
@@ -76,7 +76,7 @@ TEST_P(NeighborComplete, EqualsBruteForce) {
 INSTANTIATE_TEST_SUITE_P(Seeds, NeighborComplete, ::testing::Values(1, 2, 3, 4));
 
 TEST(NeighborList, SpreadOutConfigurationStaysBounded) {
-  ParticleArrays p = randomDense(50, 10.0, 9, 0);
+  EngineParticles p = randomDense(50, 10.0, 9, 0);
   p.pos[3] = {1e7, -1e7, 1e8};  // a runaway particle must not make the grid explode
   NeighborList list;
   list.build(p.pos, p, 0.3, 1);

@@ -1,4 +1,5 @@
-// The threads' scratch on pages of their own (engine/src/thread_pages.h), and the one-way waits
+// The threads' scratch on pages of their own (engine/src/thread_pages.h), the per-grain arrays on
+// cache lines (cache_line_vector.h), and the one-way waits
 // between threads and the barrier made of them (engine/src/step_flags.h). That the step gives
 // the same bits on 1 to 4 threads with them is tested on trajectories in test_threads.cpp.
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "silodem/engine/cache_line_vector.h"
 #include "silodem/engine/vec3.h"
 #include "step_flags.h"
 #include "thread_pages.h"
@@ -146,3 +148,47 @@ TEST(StepFlags, RaisedByAllTheyAreABarrier) {
 }
 
 }  // namespace
+
+// Every allocation starts on a line, also after growing, so a block start that is a whole
+// number of lines from the array's start begins a line.
+TEST(CacheLineVector, StartsOnALine) {
+  silodem::CacheLineVector<Vec3> v;
+  silodem::CacheLineVector<uint8_t> u;
+  for (size_t n : {1u, 3u, 100u, 5000u, 100000u}) {
+    v.resize(n);
+    u.resize(n);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(v.data()) % silodem::kCacheLine, 0u) << n;
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(u.data()) % silodem::kCacheLine, 0u) << n;
+  }
+  v.shrink_to_fit();
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(v.data()) % silodem::kCacheLine, 0u);
+}
+
+// Any element can be made to begin a line, contents and capacity kept; a vector so placed
+// keeps that element on a line when it is copied inside a LineStart scope.
+TEST(CacheLineVector, AnyElementCanBeginALine) {
+  for (size_t k : {0u, 1u, 5u, 1538u, 2999u}) {
+    silodem::CacheLineVector<Vec3> v(3077);
+    silodem::CacheLineVector<int32_t> w(3077);
+    silodem::CacheLineVector<uint8_t> u(3077);
+    for (size_t i = 0; i < v.size(); ++i) {
+      v[i] = {double(i), 0, 1};
+      w[i] = static_cast<int32_t>(i);
+      u[i] = static_cast<uint8_t>(i);
+    }
+    v.reserve(4000);
+    silodem::putOnLine(v, k);
+    silodem::putOnLine(w, k);
+    silodem::putOnLine(u, k);
+    EXPECT_TRUE(silodem::beginsLine(v, k)) << k;
+    EXPECT_TRUE(silodem::beginsLine(w, k)) << k;
+    EXPECT_TRUE(silodem::beginsLine(u, k)) << k;
+    EXPECT_EQ(v.size(), 3077u);
+    EXPECT_GE(v.capacity(), 4000u);
+    for (size_t i = 0; i < v.size(); ++i) {
+      ASSERT_EQ(v[i].x, double(i));
+      ASSERT_EQ(w[i], static_cast<int32_t>(i));
+      ASSERT_EQ(u[i], static_cast<uint8_t>(i));
+    }
+  }
+}

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "neighbor_list.h"
+#include "silodem/engine/cache_line_vector.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -24,7 +25,7 @@ struct ForceBlocks {
   std::vector<int32_t> crossBegin;  // per particle: first entry whose partner lies in a later block
   std::vector<int32_t> crossSlot;   // n + 1: slot of particle i's first cross entry
   std::vector<int32_t> revOffsets, revSlots;  // per particle: the slots where it is the partner
-  std::vector<Vec3> crossF, crossT;           // per slot: force on the list owner, n x F_t
+  CacheLineVector<Vec3> crossF, crossT;          // per slot: force on the list owner, n x F_t
 
   void build(const NeighborList& list, int n, bool torques);
   // Particles [first, last) of thread t among `threads`.

@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "silodem/engine/cache_line_vector.h"
+
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -32,9 +34,9 @@ struct HotGrains {
   // entries are better built often than made the whole list.
   static constexpr int kMaxShareDivisor = 64;
 
-  std::vector<uint8_t> flag;   // per particle: 1 while hot
-  std::vector<Vec3> at;        // per particle, while hot: its position at the near build
-  std::vector<int32_t> list;   // block b's hot grains: [start[b], start[b] + count[b])
+  CacheLineVector<uint8_t> flag;  // per particle: 1 while hot
+  CacheLineVector<Vec3> at;       // per particle, while hot: its position at the near build
+  std::vector<int32_t> list;      // block b's hot grains: [start[b], start[b] + count[b])
   std::vector<int32_t> count;  // per block
 
   // Sized, and nothing hot: the numbering or the list changed (hot grains are chosen anew

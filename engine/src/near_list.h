@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "headroom.h"
+#include "silodem/engine/cache_line_vector.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -27,16 +28,16 @@ struct NearEntry {
 struct NearList {
   // Sized as the Verlet list. Particle i of a block starting at b0 uses [begin, end[i]), begin
   // being end[i - 1], or the list's off[b0] for the block's first particle.
-  std::vector<NearEntry> slots;
+  CacheLineVector<NearEntry> slots;
   // With friction, each near entry's tangential spring, beside the entry: the step reads and
   // writes the springs in one stream, not scattered through the list's (NeighborList::shear),
   // which the near build fills them from and which they are written back to at each near build
   // and at the end of each run of steps, so that outside the steps the list's springs are the
   // springs.
-  std::vector<Vec3> springs;
-  std::vector<int32_t> end;            // per particle: end of its entries
-  std::vector<Vec3> builtAt;           // positions at the near build
-  bool dirty = true;                   // the Verlet list changed: build before the next forces
+  CacheLineVector<Vec3> springs;
+  CacheLineVector<int32_t> end;     // per particle: end of its entries
+  CacheLineVector<Vec3> builtAt;    // positions at the near build
+  bool dirty = true;                // the Verlet list changed: build before the next forces
 
   void resize(size_t entries, size_t particles, bool withSprings) {
     resizeWithHeadroom(slots, entries);

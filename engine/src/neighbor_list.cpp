@@ -8,7 +8,7 @@
 
 namespace silodem {
 
-void NeighborList::build(const std::vector<Vec3>& from, const ParticleArrays& p, double skin,
+void NeighborList::build(const CacheLineVector<Vec3>& from, const EngineParticles& p, double skin,
                          int threads, const SpringSeeds* seeds) {
   const int n = static_cast<int>(p.size());
   offsets.assign(n + 1, 0);

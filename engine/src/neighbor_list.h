@@ -22,7 +22,7 @@ struct NeighborList {
   std::vector<int32_t> offsets;  // n + 1
   std::vector<int32_t> partner;  // j of each entry
   std::vector<Vec3> shear;       // elastic tangential displacement per entry (friction only)
-  std::vector<Vec3> buildPos;    // positions the list was built from
+  CacheLineVector<Vec3> buildPos;  // positions the list was built from
   bool keepShear = true;
   bool listImmobilePairs = false;  // benchmark aid: pairs of two immobile grains never interact
   int64_t builds = 0;
@@ -31,7 +31,7 @@ struct NeighborList {
 
   // Rebuilds from `from` (usually the current positions) with cutoff a_i + a_j + skin. The
   // springs in `seeds` are put on their pairs' entries (those of pairs no longer listed drop).
-  void build(const std::vector<Vec3>& from, const ParticleArrays& p, double skin, int threads,
+  void build(const CacheLineVector<Vec3>& from, const EngineParticles& p, double skin, int threads,
              const SpringSeeds* seeds = nullptr);
 
   // The list's springs, renumbered by newIndex (old index -> new index; null: unchanged), as

@@ -66,7 +66,7 @@ struct Simulation::Impl {
   EngineAids aids;
   // Particle state in the engine's own order (spatial order, mobile grains first); `order`
   // maps a slot to the index the outside knows the particle by (its insertion index).
-  ParticleArrays p;
+  EngineParticles p;
   std::vector<int32_t> order, slotOf;
   int nMobile = 0;             // slots [0, nMobile) hold the mobile grains (once ordered)
   NeighborList list;
@@ -123,6 +123,7 @@ struct Simulation::Impl {
   void rebuild(bool reorder, bool fromNow);
   bool reorderParticles();  // false: already in spatial order, nothing renumbered
   void findWallCandidates();
+  void placeThreadBoundaryOnLines();
   TeamChooser teams;
   int team = 1;  // threads of the chunk being run (see TeamChooser)
   bool adaptiveTeam = true;
@@ -230,10 +231,10 @@ bool Simulation::Impl::reorderParticles() {
     newIndex_.resize(n);
     for (int k = 0; k < n; ++k) newIndex_[perm[k]] = k;
     list.seedsRenumbered(&newIndex_, n, seeds_);
-    std::vector<Vec3> sv;
-    std::vector<double> sd;
-    std::vector<uint8_t> su;
-    std::vector<int64_t> si;
+    CacheLineVector<Vec3> sv;
+    CacheLineVector<double> sd;
+    CacheLineVector<uint8_t> su;
+    CacheLineVector<int64_t> si;
     std::vector<int32_t> s32;
     for (auto* v : {&p.pos, &p.vel, &p.omega, &p.force, &p.torque, &side.springs, &floor.springs, &list.buildPos})
       permute(*v, perm, sv);
@@ -310,8 +311,28 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   near.resize(list.entries(), n, pairFriction);
   hot.reset(n, ForceBlocks::kBlocks);
   findWallCandidates();
+  placeThreadBoundaryOnLines();
   listDirty = false;
   pubStale = true;
+}
+
+// The start of the middle block, where two threads (and the middle two of four) meet, begins a
+// cache line in every per-grain array the steps touch (cache_line_vector.h). The block starts
+// are fixed by the particle count alone (the force sums' order depends on them), so it is the
+// arrays that move. On the 2-core VM with the cores far apart, two threads at 3,077 grains ran
+// at 1.63x one thread with every array starting on a line (each one's line at grain 1,538 then
+// held grains of both threads) against 1.73x with glibc's placement, and 1.74x with this one
+// (medians of 12 alternated rounds; the block starts cut on lines gave 1.77x, but changed the
+// bits).
+void Simulation::Impl::placeThreadBoundaryOnLines() {
+  const size_t k = static_cast<size_t>(blocks.blockStart[ForceBlocks::kBlocks / 2]);
+  for (auto* v : {&p.pos, &p.vel, &p.omega, &p.force, &p.torque, &side.springs, &floor.springs, &near.builtAt,
+                  &hot.at, &list.buildPos})
+    putOnLine(*v, k);
+  for (auto* v : {&p.radius, &p.invMass, &p.invInertia, &p.mass, &side.fz, &floor.fz}) putOnLine(*v, k);
+  putOnLine(p.immobile, k);
+  putOnLine(hot.flag, k);
+  putOnLine(near.end, k);
 }
 
 template <NormalLaw L, bool PF, bool WF, bool Update>
@@ -397,7 +418,7 @@ inline void Simulation::Impl::floorContact(int i, uint8_t near, Vec3& F, Vec3& T
 template <NormalLaw L, bool PF, bool WF, bool RotAlways, bool U>
 Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps, bool startAtForces) {
   constexpr bool Rot = PF || WF || RotAlways;  // without friction no torque can arise
-  ParticleArrays& p = s.p;
+  EngineParticles& p = s.p;
   const int T = std::min(s.team, ForceBlocks::kBlocks);
   const int nMob = s.nMobile;
   const double dt = s.cfg.dt, half = 0.5 * dt;
@@ -786,7 +807,7 @@ size_t Simulation::addParticle(Vec3 pos, double radius, double mass, bool immobi
                                Vec3 omega) {
   if (!(radius > 0) || !(mass > 0)) throw std::invalid_argument("particle radius and mass must be > 0");
   Impl& s = *impl_;
-  ParticleArrays& p = s.p;
+  EngineParticles& p = s.p;
   const int32_t index = static_cast<int32_t>(p.size());
   p.pos.push_back(pos);
   p.vel.push_back(immobile ? Vec3{} : vel);
@@ -932,11 +953,11 @@ std::vector<StageTimings> Simulation::threadStageTimings() const {
 size_t Simulation::memoryBytes() const {
   const Impl& s = *impl_;
   auto vb = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  const ParticleArrays* arrays[] = {&s.p, &s.pub};
-  size_t b = 0;
-  for (const ParticleArrays* a : arrays)
-    b += vb(a->pos) + vb(a->vel) + vb(a->omega) + vb(a->force) + vb(a->torque) + vb(a->radius) +
-         vb(a->invMass) + vb(a->invInertia) + vb(a->immobile) + vb(a->mass) + vb(a->id);
+  auto arraysBytes = [&vb](const auto& a) {
+    return vb(a.pos) + vb(a.vel) + vb(a.omega) + vb(a.force) + vb(a.torque) + vb(a.radius) + vb(a.invMass) +
+           vb(a.invInertia) + vb(a.immobile) + vb(a.mass) + vb(a.id);
+  };
+  size_t b = arraysBytes(s.p) + arraysBytes(s.pub);
   b += vb(s.order) + vb(s.slotOf) + vb(s.side.springs) + vb(s.floor.springs) + vb(s.side.fz) +
        vb(s.floor.fz) + vb(s.wallCand) + vb(s.wallFlags) + vb(s.newIndex_) + vb(s.seeds_.offsets) +
        vb(s.seeds_.partner) + vb(s.seeds_.shear) + s.ownSums.bytes() + s.threadMax.bytes() + s.threadTimes.bytes() +
@@ -946,7 +967,7 @@ size_t Simulation::memoryBytes() const {
 
 Observables Simulation::observe() const {
   const Impl& s = *impl_;
-  const ParticleArrays& p = s.p;
+  const EngineParticles& p = s.p;
   Observables o;
   o.time = s.time;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -999,7 +1020,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
   Impl& s = const_cast<Impl&>(*impl_);
   std::vector<ContactRecord> out;
   if (s.list.buildPos.size() != s.p.size()) return out;
-  const ParticleArrays& p = s.p;
+  const EngineParticles& p = s.p;
   const int n = static_cast<int>(p.size());
   const double vWall = s.wallVelocity();
   auto run = [&](auto lawTag, auto pfTag, auto wfTag) {
@@ -1060,7 +1081,7 @@ double Simulation::elasticEnergy() const {
 }
 
 double Simulation::potentialEnergy() const {
-  const ParticleArrays& p = impl_->p;
+  const EngineParticles& p = impl_->p;
   double e = 0;
   for (size_t i = 0; i < p.size(); ++i)
     if (!p.immobile[i]) e -= p.mass[i] * dot(impl_->cfg.gravity, p.pos[i]);
@@ -1073,7 +1094,7 @@ EngineState Simulation::saveState() const {
   EngineState st;
   st.particles = s.outside();
   st.order = s.order;
-  auto outsideOrder = [&](const std::vector<Vec3>& in) {
+  auto outsideOrder = [&](const auto& in) {
     std::vector<Vec3> to;
     scatterBy(in, s.order, to);
     return to;
@@ -1124,7 +1145,7 @@ void Simulation::loadState(const EngineState& st) {
   for (size_t k = 0; k < n; ++k)
     if ((k < mobile) != (q.immobile[order[k]] == 0)) { reorder = true; break; }
   auto inside = [&](const auto& in, auto& to) { gatherBy(in, order, to); };
-  ParticleArrays& p = s.p;
+  EngineParticles& p = s.p;
   inside(q.pos, p.pos); inside(q.vel, p.vel); inside(q.omega, p.omega); inside(q.force, p.force);
   inside(q.torque, p.torque); inside(q.radius, p.radius); inside(q.invMass, p.invMass);
   inside(q.invInertia, p.invInertia); inside(q.immobile, p.immobile); inside(q.mass, p.mass);

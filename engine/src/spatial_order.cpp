@@ -4,7 +4,7 @@
 
 namespace silodem {
 
-std::vector<int32_t> spatialOrder(const std::vector<Vec3>& pos, const std::vector<uint8_t>& immobile,
+std::vector<int32_t> spatialOrder(const CacheLineVector<Vec3>& pos, const CacheLineVector<uint8_t>& immobile,
                                   double cellSize) {
   const int n = static_cast<int>(pos.size());
   std::vector<int32_t> perm(n);

@@ -4,6 +4,7 @@
 // slot, for observe(). The contact law itself is the step's (Simulation::Impl::wallContacts).
 #include <vector>
 
+#include "silodem/engine/cache_line_vector.h"
 #include "silodem/engine/vec3.h"
 
 namespace silodem {
@@ -11,8 +12,8 @@ namespace silodem {
 // A cylinder of radius R about the z axis, sliding along it at the wall program's velocity.
 struct CylinderWall {
   double radius = 0;  // R, d; <= 0: no side wall
-  std::vector<Vec3> springs;
-  std::vector<double> fz;
+  CacheLineVector<Vec3> springs;
+  CacheLineVector<double> fz;
   bool present() const { return radius > 0; }
 };
 
@@ -20,8 +21,8 @@ struct CylinderWall {
 struct PlaneWall {
   bool exists = false;
   double z = 0;
-  std::vector<Vec3> springs;
-  std::vector<double> fz;
+  CacheLineVector<Vec3> springs;
+  CacheLineVector<double> fz;
   bool present() const { return exists; }
 };
 

@@ -22,8 +22,9 @@ struct CellGrid {
 };
 
 // Cells at least `cell` wide; widened if the points spread so far apart (a run going wrong)
-// that the grid would dwarf the point count.
-inline CellGrid makeGrid(const std::vector<Vec3>& r, double cell) {
+// that the grid would dwarf the point count. `r`: any vector of Vec3.
+template <class Points>
+inline CellGrid makeGrid(const Points& r, double cell) {
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
   for (const Vec3& q : r) {
     lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
