@@ -480,9 +480,9 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
   for (int b = 0; b < ForceBlocks::kBlocks; ++b)
     maxBlock = std::max(maxBlock, s.blocks.blockStart[b + 1] - s.blocks.blockStart[b]);
   s.ownSums.reserve(T, 2 * static_cast<size_t>(maxBlock));
-  auto pairBlock = [&kd, &s, maxBlock](int tid, int b0, int b1) {
+  auto pairBlock = [&kd, &s, maxBlock](int tid, int b0, int b1, bool toOtherThread) {
     Vec3* own = s.ownSums.region(tid);
-    pairForces<L, PF, Rot, U>(kd, b0, b1, own, own + maxBlock);
+    pairForces<L, PF, Rot, U>(kd, b0, b1, own, own + maxBlock, toOtherThread);
   };
   auto nearBlock = [&kd](int b0, int b1, double skin, NearSkinChooser::Counts& counts) {
     buildNearEntries<PF, U>(kd, b0, b1, skin, counts);
@@ -669,7 +669,11 @@ Simulation::Impl::RunResult Simulation::Impl::runSteps(Impl& s, int64_t maxSteps
       }
       atForces = false;
       const double vWall = s.program.velocity(t - s.programStart);
-      for (int b = bFirst; b < bLast; ++b) pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1]);
+      // The cross slots of a thread's last block belong to the next thread's grains.
+      const bool beforeAnother = tid + 1 < T;
+      for (int b = bFirst; b < bLast; ++b)
+        pairBlock(tid, s.blocks.blockStart[b], s.blocks.blockStart[b + 1], beforeAnother && b + 1 == bLast);
+      if (beforeAnother) finishCrossStores();
       const int64_t step = k + 1;  // this step's number in the region, from 1
       s.pairDone.raise(tid, step);
       sc.lap(myTimes.pairForces);
