@@ -164,8 +164,8 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
 // the other core reads it from memory after the writer's flag, and the writer does not wait
 // for that core's copy of the line, which it read at its last gather. With the cores of the
 // 2-core VM far apart (a round trip of about 400 ns between them), the first thread's last
-// block took 2 to 3 us a step less, and two threads at 3,077 grains ran at 1.83x one thread
-// against 1.75x (medians of 10 alternated rounds). The caller fences the stores before it
+// block took 2 to 3 us a step less, and two threads at 3,077 grains ran at 1.80x one thread
+// against 1.76x (medians of 10 alternated rounds). The caller fences the stores before it
 // raises its flag (finishCrossStores).
 inline void storeCrossSlot(Vec3* slot, const Vec3& v) {
 #if defined(__x86_64__)

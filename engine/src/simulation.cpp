@@ -321,7 +321,7 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
 // are fixed by the particle count alone (the force sums' order depends on them), so it is the
 // arrays that move. On the 2-core VM with the cores far apart, two threads at 3,077 grains ran
 // at 1.63x one thread with every array starting on a line (each one's line at grain 1,538 then
-// held grains of both threads) against 1.73x with glibc's placement, and 1.74x with this one
+// held grains of both threads), and at 1.74x with this placement against 1.72x with glibc's
 // (medians of 12 alternated rounds; the block starts cut on lines gave 1.77x, but changed the
 // bits).
 void Simulation::Impl::placeThreadBoundaryOnLines() {
