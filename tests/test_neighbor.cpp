@@ -1,6 +1,8 @@
 // The Verlet list against brute force, and contact history across rebuilds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <random>
 #include <set>
 #include <utility>
@@ -74,6 +76,42 @@ TEST_P(NeighborComplete, EqualsBruteForce) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, NeighborComplete, ::testing::Values(1, 2, 3, 4));
+
+// Renumbering a list gives what a build from the same positions in the new numbering gives:
+// the same rows, partners and springs, bit for bit (a spring whose owner changes flips sign,
+// a zero spring is +0 as in a fresh entry), for a random numbering of a dense random packing.
+TEST(NeighborList, RenumberedEqualsABuildInTheNewNumbering) {
+  const int n = 1200;
+  const EngineParticles p = randomDense(n, 9.0, 5, 0.1);
+  const double skin = 0.2;
+  NeighborList list;
+  list.build(p.pos, p, skin, 1);
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (size_t e = 0; e < list.shear.size(); ++e)
+    list.shear[e] = e % 3 == 0 ? Vec3{} : Vec3{u(rng), u(rng), e % 5 == 0 ? -0.0 : u(rng)};
+  std::vector<int32_t> perm(n), newIndex(n);
+  for (int k = 0; k < n; ++k) perm[k] = k;
+  std::shuffle(perm.begin(), perm.end(), rng);
+  for (int k = 0; k < n; ++k) newIndex[perm[k]] = k;
+  EngineParticles q;
+  for (int k = 0; k < n; ++k) {
+    q.pos.push_back(p.pos[perm[k]]);
+    q.radius.push_back(p.radius[perm[k]]);
+    q.immobile.push_back(p.immobile[perm[k]]);
+  }
+  SpringSeeds seeds;
+  list.seedsRenumbered(&newIndex, n, seeds);
+  NeighborList built;
+  built.build(q.pos, q, skin, 1, &seeds);
+  NeighborList renumbered = list;
+  renumbered.renumber(newIndex);
+  EXPECT_EQ(renumbered.offsets, built.offsets);
+  EXPECT_EQ(renumbered.partner, built.partner);
+  ASSERT_EQ(renumbered.shear.size(), built.shear.size());
+  EXPECT_EQ(std::memcmp(renumbered.shear.data(), built.shear.data(), built.shear.size() * sizeof(Vec3)), 0);
+  EXPECT_GT(built.entries(), static_cast<size_t>(n));
+}
 
 TEST(NeighborList, SpreadOutConfigurationStaysBounded) {
   EngineParticles p = randomDense(50, 10.0, 9, 0);

@@ -94,41 +94,69 @@ void NeighborList::build(const CacheLineVector<Vec3>& from, const EngineParticle
   ++builds;
 }
 
-void NeighborList::seedsRenumbered(const std::vector<int32_t>* newIndex, int nNew, SpringSeeds& out) const {
+void NeighborList::renumberedRows(const std::vector<int32_t>* newIndex, int nNew, bool liveOnly,
+                                  std::vector<int32_t>& toOffsets, std::vector<int32_t>& toPartner,
+                                  std::vector<Vec3>& toShear) const {
   const int n = offsets.empty() ? 0 : static_cast<int>(offsets.size()) - 1;
-  out.offsets.assign(nNew + 1, 0);
+  const bool springs = keepShear && shear.size() == partner.size();
+  auto map = [&](int i) { return newIndex ? (*newIndex)[i] : i; };
+  // A spring that holds something: a zero spring and a fresh entry are the same (+0 each).
+  auto live = [&](int e) {
+    if (!springs) return false;
+    const Vec3& s = shear[e];
+    return s.x != 0 || s.y != 0 || s.z != 0;
+  };
+  auto kept = [&](int e) { return !liveOnly || live(e); };
+  toOffsets.assign(nNew + 1, 0);
+  for (int i = 0; i < n; ++i)
+    for (int e = offsets[i]; e < offsets[i + 1]; ++e)
+      if (kept(e)) ++toOffsets[std::min(map(i), map(partner[e])) + 1];
+  for (int i = 0; i < nNew; ++i) toOffsets[i + 1] += toOffsets[i];
+  toPartner.resize(toOffsets[nNew]);
+  toShear.resize(springs ? toOffsets[nNew] : 0);
+  std::vector<int32_t> fill(toOffsets.begin(), toOffsets.end() - 1);
+  for (int i = 0; i < n; ++i)
+    for (int e = offsets[i]; e < offsets[i + 1]; ++e) {
+      if (!kept(e)) continue;
+      const int a = map(i), b = map(partner[e]);
+      const int lo = std::min(a, b), q = fill[lo]++;
+      toPartner[q] = std::max(a, b);
+      // The spring is the displacement of the entry's owner against its partner: a pair whose
+      // owner changes under the new numbering sees it from the other side.
+      if (springs) toShear[q] = !live(e) ? Vec3{} : a < b ? shear[e] : -shear[e];
+    }
+  // Each row sorted by partner, as a build sorts it.
+  std::vector<std::pair<int32_t, Vec3>> run;
+  for (int i = 0; i < nNew; ++i) {
+    const int b = toOffsets[i], e = toOffsets[i + 1];
+    if (e - b < 2) continue;
+    run.clear();
+    for (int q = b; q < e; ++q) run.push_back({toPartner[q], springs ? toShear[q] : Vec3{}});
+    std::sort(run.begin(), run.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (int q = b; q < e; ++q) {
+      toPartner[q] = run[q - b].first;
+      if (springs) toShear[q] = run[q - b].second;
+    }
+  }
+}
+
+void NeighborList::seedsRenumbered(const std::vector<int32_t>* newIndex, int nNew, SpringSeeds& out) const {
   out.partner.clear();
   out.shear.clear();
   if (!keepShear || shear.size() != partner.size()) { out.offsets.clear(); return; }
-  auto map = [&](int i) { return newIndex ? (*newIndex)[i] : i; };
-  // Only springs that hold something: a zero spring and a fresh entry are the same.
-  auto live = [](const Vec3& s) { return s.x != 0 || s.y != 0 || s.z != 0; };
-  for (int i = 0; i < n; ++i)
-    for (int e = offsets[i]; e < offsets[i + 1]; ++e)
-      if (live(shear[e])) ++out.offsets[std::min(map(i), map(partner[e])) + 1];
-  for (int i = 0; i < nNew; ++i) out.offsets[i + 1] += out.offsets[i];
-  out.partner.resize(out.offsets[nNew]);
-  out.shear.resize(out.offsets[nNew]);
-  std::vector<int32_t> fill(out.offsets.begin(), out.offsets.end() - 1);
-  for (int i = 0; i < n; ++i)
-    for (int e = offsets[i]; e < offsets[i + 1]; ++e)
-      if (live(shear[e])) {
-        const int a = map(i), b = map(partner[e]);
-        const int lo = std::min(a, b), q = fill[lo]++;
-        out.partner[q] = std::max(a, b);
-        // The spring is the displacement of the entry's owner against its partner: a pair
-        // whose owner changes under the new numbering sees it from the other side.
-        out.shear[q] = a < b ? shear[e] : -shear[e];
-      }
-  // Each particle's seeds sorted by partner, for the merge in build().
-  std::vector<std::pair<int32_t, Vec3>> run;
-  for (int i = 0; i < nNew; ++i) {
-    const int b = out.offsets[i], e = out.offsets[i + 1];
-    if (e - b < 2) continue;
-    run.clear();
-    for (int q = b; q < e; ++q) run.push_back({out.partner[q], out.shear[q]});
-    std::sort(run.begin(), run.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (int q = b; q < e; ++q) { out.partner[q] = run[q - b].first; out.shear[q] = run[q - b].second; }
+  renumberedRows(newIndex, nNew, true, out.offsets, out.partner, out.shear);
+}
+
+void NeighborList::renumber(const std::vector<int32_t>& newIndex) {
+  std::vector<int32_t> o, q;
+  std::vector<Vec3> sh;
+  renumberedRows(&newIndex, static_cast<int>(newIndex.size()), false, o, q, sh);
+  offsets.swap(o);
+  resizeWithHeadroom(partner, q.size());
+  std::copy(q.begin(), q.end(), partner.begin());
+  if (keepShear) {
+    resizeWithHeadroom(shear, sh.size());
+    std::copy(sh.begin(), sh.end(), shear.begin());
   }
 }
 

@@ -38,12 +38,22 @@ struct NeighborList {
   // seeds for a list of n particles.
   void seedsRenumbered(const std::vector<int32_t>* newIndex, int n, SpringSeeds& out) const;
 
+  // The same pairs and springs under another numbering (old index -> new index): the list a
+  // build from the same positions in that numbering gives, without the search (buildPos is the
+  // caller's to renumber). Tested against such a build in tests/test_neighbor.cpp.
+  void renumber(const std::vector<int32_t>& newIndex);
+
   // Entry of pair (i, j), i < j, or -1.
   int find(int i, int j) const;
 
   size_t bytes() const;
 
  private:
+  // The rows under another numbering (null: the same), each pair under its lower new index, its
+  // spring seen from that side, rows sorted by partner; `liveOnly`: only pairs whose spring
+  // holds something.
+  void renumberedRows(const std::vector<int32_t>* newIndex, int nNew, bool liveOnly, std::vector<int32_t>& toOffsets,
+                      std::vector<int32_t>& toPartner, std::vector<Vec3>& toShear) const;
   // scratch, kept between builds so a rebuild allocates nothing once sizes settle
   std::vector<int32_t> cellStart_, cellIndex_, cellOf_, fill_;
 };

@@ -302,6 +302,8 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   if (!renumbered) list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
   if (fromNow || list.buildPos.size() != n) {
     list.build(p.pos, p, cfg.skin, threads, &seeds_);
+  } else if (renumbered) {
+    list.renumber(newIndex_);  // the pairs of the last build, in the new order
   } else {
     const int64_t builds = list.builds;
     list.build(list.buildPos, p, cfg.skin, threads, &seeds_);
