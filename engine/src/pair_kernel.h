@@ -166,18 +166,20 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
 // 2-core VM far apart (a round trip of about 400 ns between them), the first thread's last
 // block took 2 to 3 us a step less, and two threads at 3,077 grains ran at 1.80x one thread
 // against 1.76x (medians of 10 alternated rounds). The caller fences the stores before it
-// raises its flag (finishCrossStores).
-inline void storeCrossSlot(Vec3* slot, const Vec3& v) {
+// raises its flag (finishCrossStores). `pastCache` false: a plain store.
+inline void storeCrossSlot(Vec3* slot, const Vec3& v, bool pastCache) {
 #if defined(__x86_64__)
-  long long q[3];
-  std::memcpy(q, &v, sizeof q);
-  long long* to = reinterpret_cast<long long*>(slot);
-  _mm_stream_si64(to, q[0]);
-  _mm_stream_si64(to + 1, q[1]);
-  _mm_stream_si64(to + 2, q[2]);
-#else
-  *slot = v;
+  if (pastCache) {
+    long long q[3];
+    std::memcpy(q, &v, sizeof q);
+    long long* to = reinterpret_cast<long long*>(slot);
+    _mm_stream_si64(to, q[0]);
+    _mm_stream_si64(to + 1, q[1]);
+    _mm_stream_si64(to + 2, q[2]);
+    return;
+  }
 #endif
+  *slot = v;
 }
 
 // The cross slots written by storeCrossSlot are visible, to a thread that sees a flag raised
@@ -321,13 +323,8 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restric
         if constexpr (PF) spring[tc] = {};
         if (j >= b1) {
           const int slot = crossSlot[i] - crossBegin[i] + ne.entry;
-          if (toOtherThread) {
-            storeCrossSlot(crossF + slot, Vec3{});
-            if constexpr (PF) storeCrossSlot(crossT + slot, Vec3{});
-          } else {
-            crossF[slot] = {};
-            if constexpr (PF) crossT[slot] = {};
-          }
+          storeCrossSlot(crossF + slot, Vec3{}, toOtherThread);
+          if constexpr (PF) storeCrossSlot(crossT + slot, Vec3{}, toOtherThread);
         }
         continue;
       }
@@ -359,13 +356,8 @@ inline void pairForces(const PairKernelData& kd, int b0, int b1, Vec3* __restric
         const int slot = crossSlot[i] - crossBegin[i] + ne.entry;
         const Vec3 f = laneForce<PF>(ln, q);
         Fi += f;
-        if (toOtherThread) {
-          storeCrossSlot(crossF + slot, f);
-          if constexpr (PF) storeCrossSlot(crossT + slot, nxFt);
-        } else {
-          crossF[slot] = f;
-          if constexpr (PF) crossT[slot] = nxFt;
-        }
+        storeCrossSlot(crossF + slot, f, toOtherThread);
+        if constexpr (PF) storeCrossSlot(crossT + slot, nxFt, toOtherThread);
       }
       ownF[i - b0] = Fi;
     }

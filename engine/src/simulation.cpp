@@ -230,7 +230,6 @@ bool Simulation::Impl::reorderParticles() {
   if (!inOrder) {
     newIndex_.resize(n);
     for (int k = 0; k < n; ++k) newIndex_[perm[k]] = k;
-    list.seedsRenumbered(&newIndex_, n, seeds_);
     CacheLineVector<Vec3> sv;
     CacheLineVector<double> sd;
     CacheLineVector<uint8_t> su;
@@ -299,12 +298,16 @@ void Simulation::Impl::rebuild(bool reorder, bool fromNow) {
   // steps go on with what they have, the near entries and hot grains too, and the forces are
   // the same bits (a test compares it with the renumbering done anyway).
   if (reorder && !renumbered && !fromNow && !listDirty && list.buildPos.size() == n) return;
-  if (!renumbered) list.seedsRenumbered(nullptr, static_cast<int>(n), seeds_);
+  // The springs to carry, in the new numbering, for a list built by search (the list's rows
+  // are still in the old one); a renumbered list maps its own.
+  auto seeds = [&] { list.seedsRenumbered(renumbered ? &newIndex_ : nullptr, static_cast<int>(n), seeds_); };
   if (fromNow || list.buildPos.size() != n) {
+    seeds();
     list.build(p.pos, p, cfg.skin, threads, &seeds_);
   } else if (renumbered) {
     list.renumber(newIndex_);  // the pairs of the last build, in the new order
   } else {
+    seeds();
     const int64_t builds = list.builds;
     list.build(list.buildPos, p, cfg.skin, threads, &seeds_);
     list.builds = builds;  // a renumbering, not a build
