@@ -56,6 +56,7 @@ struct NeighborList {
                       std::vector<int32_t>& toPartner, std::vector<Vec3>& toShear) const;
   // scratch, kept between builds so a rebuild allocates nothing once sizes settle
   std::vector<int32_t> cellStart_, cellIndex_, cellOf_, fill_;
+  std::vector<std::vector<int32_t>> rows_;  // per thread of a build: the partners of its rows
 };
 
 }  // namespace silodem

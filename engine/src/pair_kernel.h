@@ -134,13 +134,20 @@ inline void buildNearEntries(const PairKernelData& kd, int b0, int b1, double sk
       const double cut = rs + skin;
       const bool within = d2 < cut * cut;
       same += within;
-      if (within || hotI || hot[j]) {
-        if constexpr (PF) nearSpring[q] = shear[e];
-        near[q++] = {e, i, j};
-        return true;
+      // Without a branch: about half the list's entries are kept, in no order the processor
+      // could guess. The entry and its spring are written at the next slot either way (it lies
+      // at or before this entry's, in the block's own range), and the slot is taken if kept.
+      // (Clearing a left-out spring only where it held a bit, behind a branch, made the build
+      // slower than before: 121 us a step against 109 at 101,182 grains.)
+      const bool kept = within | hotI | (hot[j] != 0);
+      if constexpr (PF) {
+        const Vec3 sh = shear[e];
+        nearSpring[q] = sh;
+        shear[e] = maskedVec(sh, kept ? ~uint64_t{0} : 0);
       }
-      if constexpr (PF) shear[e] = {};
-      return false;
+      near[q] = {e, i, j};
+      q += kept;
+      return kept;
     };
     for (int e = off[i]; e < split; ++e) keep(e);
     for (int e = split; e < eEnd; ++e) {
