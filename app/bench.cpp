@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <string>
 #include <iostream>
 #include <thread>
 #include <utility>
@@ -151,6 +152,9 @@ int runBench(const BenchOptions& o) {
     if (jc["threads"].contains("1") && jc["threads"].contains("2"))
       jc["speedup_2_threads"] = jc["threads"]["2"]["particle_steps_per_second"].get<double>() /
                                 jc["threads"]["1"]["particle_steps_per_second"].get<double>();
+    // A grain's cost against the small packing's, one thread each (the size sweep's number).
+    if (jc["threads"].contains("1") && headline > 0 && std::string(cs.name) != "small")
+      jc["cost_per_grain_vs_small"] = headline / jc["threads"]["1"]["particle_steps_per_second"].get<double>();
     out["packings"][cs.name] = jc;
   }
   roundTrips.push_back(coreRoundTripNs());
@@ -161,6 +165,16 @@ int runBench(const BenchOptions& o) {
     std::cout << out.dump(2) << "\n";
   } else {
     auto ns = [](double v) { return v > 0 ? std::to_string(static_cast<long>(v + 0.5)) + " ns" : std::string("n/a"); };
+    std::string costs;
+    for (const char* name : {"large", "huge"})
+      if (out["packings"].contains(name) && out["packings"][name].contains("cost_per_grain_vs_small")) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%s%s %.3f", costs.empty() ? "" : ", ", name,
+                      out["packings"][name]["cost_per_grain_vs_small"].get<double>());
+        costs += buf;
+      }
+    if (!costs.empty())
+      std::printf("a grain's cost on one thread against the small packing: %s\n", costs.c_str());
     std::printf("core-to-core round trip: %s before, %s after the timings (the two-thread rates depend on it)\n",
                 ns(roundTrips[0]).c_str(), ns(roundTrips[1]).c_str());
     std::printf("particle-steps/s: %.6g\n", headline);
