@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <set>
@@ -38,7 +39,7 @@ TEST_P(NeighborComplete, EqualsBruteForce) {
   const int n = 1500;
   const EngineParticles p = randomDense(n, 10.0, seed, seed % 2 ? 0.2 : 0.0);
   const double skin = 0.1 + 0.1 * (seed % 3);
-  for (int threads : {1, 2}) {
+  for (int threads : {1, 2, 3, 4}) {
     NeighborList list;
     list.build(p.pos, p, skin, threads);
     std::set<std::pair<int, int>> found, expected;
@@ -111,6 +112,40 @@ TEST(NeighborList, RenumberedEqualsABuildInTheNewNumbering) {
   ASSERT_EQ(renumbered.shear.size(), built.shear.size());
   EXPECT_EQ(std::memcmp(renumbered.shear.data(), built.shear.data(), built.shear.size() * sizeof(Vec3)), 0);
   EXPECT_GT(built.entries(), static_cast<size_t>(n));
+}
+
+// A build lists each thread's rows in a buffer of its own (the first thread's in the list):
+// on any number of threads, fewer grains than threads included, and with one list reused
+// across builds whose size grows and shrinks, it gives the rows, partners and carried springs
+// of a fresh build on one thread, bit for bit.
+TEST(NeighborList, AnyThreadCountAndAReusedListGiveAFreshBuildsBits) {
+  const double skin = 0.2;
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int threads : {1, 2, 3, 4}) {
+    NeighborList reused;
+    for (int n : {2, 1500, 300, 3, 2000, 1}) {
+      const EngineParticles p = randomDense(n, 10.0 * std::cbrt(n / 1500.0) + 1, 20 + n, 0.1);
+      // Springs to carry: those of a fresh build at a slightly smaller skin, some zero, some -0.
+      NeighborList before;
+      before.build(p.pos, p, 0.5 * skin, 1);
+      for (size_t e = 0; e < before.shear.size(); ++e)
+        before.shear[e] = e % 3 == 0 ? Vec3{} : Vec3{u(rng), e % 4 == 0 ? -0.0 : u(rng), u(rng)};
+      SpringSeeds seeds;
+      before.seedsRenumbered(nullptr, n, seeds);
+      NeighborList fresh;
+      fresh.build(p.pos, p, skin, 1, &seeds);
+      reused.build(p.pos, p, skin, threads, &seeds);
+      SCOPED_TRACE(::testing::Message() << threads << " threads, " << n << " grains");
+      EXPECT_EQ(reused.offsets, fresh.offsets);
+      EXPECT_EQ(reused.partner, fresh.partner);
+      ASSERT_EQ(reused.shear.size(), fresh.shear.size());
+      EXPECT_EQ(std::memcmp(reused.shear.data(), fresh.shear.data(), fresh.shear.size() * sizeof(Vec3)), 0);
+      if (n >= 300) EXPECT_GT(fresh.entries(), static_cast<size_t>(n));  // dense, springs carried
+      // The buffers keep room for a sixteenth more than the list, not what doubling left.
+      EXPECT_LE(reused.partner.capacity(), fresh.entries() + fresh.entries() / 8 + 16);
+    }
+  }
 }
 
 TEST(NeighborList, SpreadOutConfigurationStaysBounded) {

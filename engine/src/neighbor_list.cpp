@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 
 #include "silodem/engine/cell_grid.h"
 #include "headroom.h"
@@ -31,7 +32,10 @@ void NeighborList::build(const CacheLineVector<Vec3>& from, const EngineParticle
   fill_.assign(cellStart_.begin(), cellStart_.end() - 1);
   for (int i = 0; i < n; ++i) cellIndex_[fill_[cellOf_[i]]++] = i;
 
-  // Two passes over the same candidate loop: count, then fill at the prefix-summed offsets.
+  // Calls emit(j) for each partner of particle i (j > i within the cutoff), in the order the
+  // cells give them. (Without a branch, each cell's candidates written out and the slot taken
+  // for a partner, a build at 101,182 grains was slower: a list-build stage of 51 us a step
+  // against 42.5.)
   auto visit = [&](int i, auto&& emit) {
     const Vec3 ri = from[i];
     const int c = cellOf_[i];
@@ -63,29 +67,43 @@ void NeighborList::build(const CacheLineVector<Vec3>& from, const EngineParticle
   // own, which are then put after it. The count-then-fill of two passes searched every cell
   // twice: at 101,182 grains a build took 113 ms, against 63 ms.
   const int teams = std::max(1, threads);
-  if (static_cast<int>(rows_.size()) < teams) rows_.resize(teams);
+  // The buffers of threads this build does not have are given back (a team that dropped to
+  // one thread keeps none).
+  rows_.resize(static_cast<size_t>(teams));
   auto share = [n, teams](int t) { return static_cast<int>(static_cast<int64_t>(n) * t / teams); };
-  // Room for the last build's count and a little more, as a resize with headroom leaves it.
-  if (partner.capacity() < partner.size() + partner.size() / 16) partner.reserve(partner.size() + partner.size() / 16);
+  // Each list (or buffer) keeps room for its last count and a sixteenth more, as a resize
+  // with headroom leaves it; a first build, which grows it by doubling, gives back the rest.
+  auto keepHeadroom = [](std::vector<int32_t>& v) {
+    if (v.capacity() > v.size() + v.size() / 8) v.shrink_to_fit();
+    if (v.capacity() < v.size() + v.size() / 16) v.reserve(v.size() + v.size() / 16);
+  };
   partner.clear();
+  // An allocation that fails inside the threads is thrown again after them.
+  bool outOfMemory = false;
 #pragma omp parallel for schedule(static, 1) num_threads(teams) if (teams > 1)
   for (int t = 0; t < teams; ++t) {
     std::vector<int32_t>& row = t == 0 ? partner : rows_[t];
-    row.clear();
-    for (int i = share(t); i < share(t + 1); ++i) {
-      const size_t first = row.size();
-      visit(i, [&row](int j) { row.push_back(j); });
-      // Sorted partners make the entry order independent of cell geometry, so lists built from
-      // slightly different positions enumerate a pair at the same rank.
-      std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
-      offsets[i + 1] = static_cast<int>(row.size() - first);
+    if (t > 0) row.clear();
+    try {
+      for (int i = share(t); i < share(t + 1); ++i) {
+        const size_t first = row.size();
+        visit(i, [&row](int j) { row.push_back(j); });
+        // Sorted partners make the entry order independent of cell geometry, so lists built
+        // from slightly different positions enumerate a pair at the same rank.
+        std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
+        offsets[i + 1] = static_cast<int>(row.size() - first);
+      }
+      if (t > 0) keepHeadroom(row);
+    } catch (const std::bad_alloc&) {
+#pragma omp atomic write
+      outOfMemory = true;
     }
   }
+  if (outOfMemory) throw std::bad_alloc();
   for (int i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
   const int total = offsets[n];
-  // A first build grows `partner` by doubling: what it holds beyond the headroom goes back.
-  if (partner.capacity() > static_cast<size_t>(total) + total / 8) partner.shrink_to_fit();
   resizeWithHeadroom(partner, total);
+  keepHeadroom(partner);
   if (keepShear) {
     resizeWithHeadroom(shear, total);
     std::fill(shear.begin(), shear.end(), Vec3{});
