@@ -2,8 +2,8 @@
 
 #include <cstdio>
 #include <fstream>
-#include <string>
 #include <iostream>
+#include <string>
 #include <thread>
 #include <utility>
 

@@ -12,4 +12,12 @@ void resizeWithHeadroom(V& v, size_t n) {
   v.resize(n);
 }
 
+// After v was filled by growing (which doubles), its room back to a sixteenth more than it
+// holds: what is beyond an eighth goes back, and less than a sixteenth is made up.
+template <class V>
+void trimToHeadroom(V& v) {
+  if (v.capacity() > v.size() + v.size() / 8) v.shrink_to_fit();
+  if (v.capacity() < v.size() + v.size() / 16) v.reserve(v.size() + v.size() / 16);
+}
+
 }  // namespace silodem

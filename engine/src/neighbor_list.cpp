@@ -71,12 +71,6 @@ void NeighborList::build(const CacheLineVector<Vec3>& from, const EngineParticle
   // one thread keeps none).
   rows_.resize(static_cast<size_t>(teams));
   auto share = [n, teams](int t) { return static_cast<int>(static_cast<int64_t>(n) * t / teams); };
-  // Each list (or buffer) keeps room for its last count and a sixteenth more, as a resize
-  // with headroom leaves it; a first build, which grows it by doubling, gives back the rest.
-  auto keepHeadroom = [](std::vector<int32_t>& v) {
-    if (v.capacity() > v.size() + v.size() / 8) v.shrink_to_fit();
-    if (v.capacity() < v.size() + v.size() / 16) v.reserve(v.size() + v.size() / 16);
-  };
   partner.clear();
   // An allocation that fails inside the threads is thrown again after them.
   bool outOfMemory = false;
@@ -93,7 +87,7 @@ void NeighborList::build(const CacheLineVector<Vec3>& from, const EngineParticle
         std::sort(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
         offsets[i + 1] = static_cast<int>(row.size() - first);
       }
-      if (t > 0) keepHeadroom(row);
+      if (t > 0) trimToHeadroom(row);  // each buffer keeps room for its count and a sixteenth
     } catch (const std::bad_alloc&) {
 #pragma omp atomic write
       outOfMemory = true;
@@ -103,7 +97,7 @@ void NeighborList::build(const CacheLineVector<Vec3>& from, const EngineParticle
   for (int i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
   const int total = offsets[n];
   resizeWithHeadroom(partner, total);
-  keepHeadroom(partner);
+  trimToHeadroom(partner);
   if (keepShear) {
     resizeWithHeadroom(shear, total);
     std::fill(shear.begin(), shear.end(), Vec3{});
@@ -186,13 +180,11 @@ void NeighborList::renumber(const std::vector<int32_t>& newIndex) {
   std::vector<int32_t> o, q;
   std::vector<Vec3> sh;
   renumberedRows(&newIndex, static_cast<int>(newIndex.size()), false, o, q, sh);
+  // The mapped rows are the list: taken as they are, not copied (the old storage goes with
+  // the temporaries; the next build adds its headroom).
   offsets.swap(o);
-  resizeWithHeadroom(partner, q.size());
-  std::copy(q.begin(), q.end(), partner.begin());
-  if (keepShear) {
-    resizeWithHeadroom(shear, sh.size());
-    std::copy(sh.begin(), sh.end(), shear.begin());
-  }
+  partner.swap(q);
+  if (keepShear) shear.swap(sh);
 }
 
 int NeighborList::find(int i, int j) const {
